@@ -1,0 +1,56 @@
+"""The ``arsim`` command: one typer app, one module per command group.
+
+A user's mistake (an :class:`~arsim.errors.ArsimUserError`, or an option typer rejects)
+is printed as one line on stderr and exits with status 2; anything else is a bug and
+keeps its traceback.
+"""
+
+from __future__ import annotations
+
+import sys
+
+import typer
+
+from arsim.cli import fuel
+from arsim.errors import ArsimUserError
+
+app = typer.Typer(
+    name="arsim",
+    help="Missed approaches in fast time: the charted procedure against reinjection (ARS).",
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+)
+app.command("fuel")(fuel.fuel)
+
+
+@app.callback()
+def _root() -> None:
+    """Missed approaches in fast time: the charted procedure against aircraft reinjection (ARS)."""
+
+
+def main(argv: list[str] | None = None) -> None:
+    """Entry point of the console script; ``argv`` defaults to ``sys.argv[1:]``."""
+    try:
+        code = app(args=argv, prog_name="arsim", standalone_mode=False)
+    except ArsimUserError as exc:
+        fail(str(exc))
+    except KeyboardInterrupt:
+        sys.exit(130)
+    except Exception as exc:
+        # typer's usage errors (click's UsageError, vendored in recent typer) carry
+        # exit_code 2 and format_message(); print them in one line like our own errors.
+        if getattr(exc, "exit_code", None) != 2 or not hasattr(exc, "format_message"):
+            raise
+        if not exc.format_message():  # no arguments at all: typer has printed the help
+            sys.exit(2)
+        ctx = getattr(exc, "ctx", None)
+        command = ctx.command_path if ctx is not None else "arsim"
+        fail(f"{command}: {exc.format_message()}")
+    sys.exit(code if isinstance(code, int) else 0)
+
+
+def fail(message: str) -> None:
+    """Print ``error: message`` on one line of stderr and exit with status 2."""
+    print(f"error: {' '.join(message.split())}", file=sys.stderr)
+    sys.exit(2)

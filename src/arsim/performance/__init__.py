@@ -1,0 +1,18 @@
+"""Aircraft performance: BADA 3 thrust and fuel flow (the paper's Algorithms 1-3).
+
+A leaf of arsim: it knows the atmosphere and the aircraft, nothing of waypoints or traffic.
+"""
+
+from arsim.performance.bada3 import CONFIG_NAMES, Bada3Performance
+from arsim.performance.bada3_data import Bada3Coefficients, load_coefficients
+from arsim.performance.fuel import CO2_PER_FUEL, co2_from_fuel, integrate_fuel
+
+__all__ = [
+    "CO2_PER_FUEL",
+    "CONFIG_NAMES",
+    "Bada3Coefficients",
+    "Bada3Performance",
+    "co2_from_fuel",
+    "integrate_fuel",
+    "load_coefficients",
+]

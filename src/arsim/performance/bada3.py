@@ -1,0 +1,192 @@
+"""BADA 3 total-energy thrust and fuel flow: the paper's Algorithms 1 and 2, on arrays.
+
+Everything is SI in and out (m, s, kg, N, rad; fuel flow kg/s); BADA's own units (kt, ft,
+kg/min) appear only inside the formulas that are written in them.
+
+Choices where the paper leaves BADA 3 (``strict_paper=False``, the default):
+
+- fuel flow never falls below the idle (minimum) flow ``Cf3 (1 - Hp/Cf4)``, as BADA 3
+  bounds its approach, landing and climb flows (user manual 3.9); so a negative
+  required thrust (decelerating in a descent) burns idle fuel, not negative fuel;
+- in level flight (the band of Algorithm 1 where the cruise polar is chosen,
+  -1 < h_dot < 1 m/s) the nominal flow is multiplied by the cruise correction Cfcr,
+  as BADA 3 does for cruise; the paper lists Cfcr but its Algorithm 2 omits it.
+
+``strict_paper=True`` gives Algorithm 2 exactly as printed: no floor, no Cfcr.
+
+Thrust is the thrust the total-energy model requires, T = D + m (g h_dot/V + V_dot);
+it is not bounded, so a negative value says the aircraft must shed energy with drag
+devices or idle thrust.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import numpy.typing as npt
+
+from arsim import atmosphere
+from arsim.performance.bada3_data import Bada3Coefficients, load_coefficients
+from arsim.units import FT, G0, KT, MIN
+
+ArrayLike = npt.ArrayLike
+FloatArray = npt.NDArray[np.float64]
+
+CONFIG_NAMES = ("CR", "IC", "AP")
+"""Drag configurations Algorithm 1 chooses from, indexed by the codes below."""
+CR, IC, AP = 0, 1, 2
+
+CLIMB_RATE = 1.0
+"""Vertical rate at and above which Algorithm 1 takes the initial-climb polar, m/s."""
+
+DESCENT_RATE = -1.0
+"""Vertical rate at and below which Algorithm 1 takes the approach polar, m/s."""
+
+IDLE_ALT = 2000.0 * FT
+"""Altitude above which a descent burns idle fuel (Algorithm 2), m."""
+
+
+class Bada3Performance:
+    """Thrust and fuel flow of one aircraft type from its BADA 3 coefficients.
+
+    >>> perf = Bada3Performance.load("A320")          # pyBADA's demo data
+    >>> perf.fuel_flow(120.0, 900.0, 0.0, perf.thrust(120.0, 0.0, 0.0, 900.0, 0.0, 58000.0))
+    """
+
+    def __init__(self, coefficients: Bada3Coefficients, *, strict_paper: bool = False):
+        self.coefficients = coefficients
+        self.strict_paper = strict_paper
+        c = coefficients
+        self._cd0 = np.array([c.cd0["CR"], c.cd0["IC"], c.cd0["AP"]])
+        self._cd2 = np.array([c.cd2["CR"], c.cd2["IC"], c.cd2["AP"]])
+
+    @classmethod
+    def load(
+        cls,
+        aircraft: str = "A320",
+        bada_dir: str | Path | None = None,
+        *,
+        strict_paper: bool = False,
+    ) -> Bada3Performance:
+        """Model of ``aircraft`` from pyBADA's BADA 3 demo data, or from the user's ``bada_dir``."""
+        return cls(load_coefficients(aircraft, bada_dir), strict_paper=strict_paper)
+
+    def __repr__(self) -> str:
+        c = self.coefficients
+        return (
+            f"Bada3Performance({c.aircraft!r} -> {c.model}, source={c.source!r}, "
+            f"strict_paper={self.strict_paper})"
+        )
+
+    @property
+    def aircraft(self) -> str:
+        return self.coefficients.aircraft
+
+    @property
+    def wing_area(self) -> float:
+        """Reference wing surface S, m^2."""
+        return self.coefficients.wing_area
+
+    @property
+    def reference_mass(self) -> float:
+        """BADA reference mass, kg."""
+        return self.coefficients.reference_mass
+
+    # --- Algorithm 1 -------------------------------------------------------------------
+
+    @staticmethod
+    def configuration(alt_rate: ArrayLike) -> npt.NDArray[np.int8]:
+        """Drag configuration code: IC if h_dot >= 1 m/s, AP if h_dot <= -1 m/s, else CR."""
+        hdot = np.asarray(alt_rate, dtype=float)
+        return np.where(hdot >= CLIMB_RATE, IC, np.where(hdot <= DESCENT_RATE, AP, CR)).astype(
+            np.int8
+        )
+
+    def lift_coefficient(
+        self,
+        tas: ArrayLike,
+        alt: ArrayLike,
+        mass: ArrayLike,
+        gamma: ArrayLike = 0.0,
+        bank: ArrayLike = 0.0,
+        delta_temp: ArrayLike = 0.0,
+    ) -> FloatArray:
+        """C_L = 2 m g cos(gamma) / (rho V^2 S cos(bank)), dimensionless (banked load factor)."""
+        v = np.asarray(tas, dtype=float)
+        rho = atmosphere.density(alt, delta_temp)
+        load = np.cos(gamma) / np.cos(bank)
+        return 2.0 * np.asarray(mass, dtype=float) * G0 * load / (rho * v * v * self.wing_area)
+
+    def drag_coefficient(self, cl: ArrayLike, config: ArrayLike) -> FloatArray:
+        """C_D = C_D0 + C_D2 C_L^2 with the polar of configuration code ``config`` (CR/IC/AP)."""
+        code = np.asarray(config, dtype=np.intp)
+        cl = np.asarray(cl, dtype=float)
+        return self._cd0[code] + self._cd2[code] * cl * cl
+
+    def thrust(
+        self,
+        tas: ArrayLike,
+        tas_rate: ArrayLike,
+        gamma: ArrayLike,
+        alt: ArrayLike,
+        alt_rate: ArrayLike,
+        mass: ArrayLike,
+        bank: ArrayLike = 0.0,
+        delta_temp: ArrayLike = 0.0,
+    ) -> FloatArray:
+        """Required thrust T = D + m (g h_dot / V + V_dot), N (Algorithm 1).
+
+        tas m/s, tas_rate m/s^2, gamma rad, alt m, alt_rate m/s, mass kg, bank rad,
+        delta_temp K. The polar is chosen from ``alt_rate`` (:meth:`configuration`).
+        """
+        v = np.asarray(tas, dtype=float)
+        hdot = np.asarray(alt_rate, dtype=float)
+        m = np.asarray(mass, dtype=float)
+        rho = atmosphere.density(alt, delta_temp)
+        q_s = 0.5 * rho * v * v * self.wing_area
+        cl = m * G0 * np.cos(gamma) / (np.cos(bank) * q_s)
+        climbing = hdot >= CLIMB_RATE
+        descending = hdot <= DESCENT_RATE
+        cd0 = np.where(climbing, self._cd0[IC], np.where(descending, self._cd0[AP], self._cd0[CR]))
+        cd2 = np.where(climbing, self._cd2[IC], np.where(descending, self._cd2[AP], self._cd2[CR]))
+        drag = (cd0 + cd2 * cl * cl) * q_s
+        return drag + m * (G0 * hdot / v + np.asarray(tas_rate, dtype=float))
+
+    # --- Algorithm 2 -------------------------------------------------------------------
+
+    def nominal_fuel_flow(self, tas: ArrayLike, thrust: ArrayLike) -> FloatArray:
+        """F_nom = eta T, kg/s; jet eta = Cf1 (1 + V_kt/Cf2) kg/(min kN) (BADA 3, eq. 3.9-1/2)."""
+        c = self.coefficients
+        v_kt = np.asarray(tas, dtype=float) / KT
+        t_kn = np.asarray(thrust, dtype=float) / 1000.0
+        if c.engine_type == "JET":
+            return c.cf1 * (1.0 + v_kt / c.cf2) * t_kn / MIN
+        if c.engine_type == "TURBOPROP":
+            return c.cf1 * (1.0 - v_kt / c.cf2) * (v_kt / 1000.0) * t_kn / MIN
+        return np.broadcast_to(c.cf1 / MIN, np.broadcast(v_kt, t_kn).shape).astype(float)
+
+    def minimum_fuel_flow(self, alt: ArrayLike) -> FloatArray:
+        """Idle fuel flow F_min = Cf3 (1 - Hp_ft / Cf4), kg/s (piston: Cf3)."""
+        c = self.coefficients
+        h_ft = np.asarray(alt, dtype=float) / FT
+        if c.engine_type in ("JET", "TURBOPROP"):
+            return c.cf3 * (1.0 - h_ft / c.cf4) / MIN
+        return np.full_like(h_ft, c.cf3 / MIN)
+
+    def fuel_flow(
+        self, tas: ArrayLike, alt: ArrayLike, alt_rate: ArrayLike, thrust: ArrayLike
+    ) -> FloatArray:
+        """Fuel flow, kg/s (Algorithm 2): eta T when h_dot >= 0 or below 2000 ft, else idle.
+
+        tas m/s, alt m, alt_rate m/s, thrust N. See the module docstring for the level
+        flight cruise correction and the idle floor that ``strict_paper=True`` removes.
+        """
+        hdot = np.asarray(alt_rate, dtype=float)
+        alt = np.asarray(alt, dtype=float)
+        nominal = self.nominal_fuel_flow(tas, thrust)
+        idle = self.minimum_fuel_flow(alt)
+        if not self.strict_paper:
+            level = (hdot > DESCENT_RATE) & (hdot < CLIMB_RATE)
+            nominal = np.maximum(np.where(level, nominal * self.coefficients.cfcr, nominal), idle)
+        return np.where((hdot >= 0.0) | (alt < IDLE_ALT), nominal, idle)

@@ -20,6 +20,9 @@ from arsim.errors import BadaDataError
 CONFIGS = ("CR", "IC", "TO", "AP", "LD")
 """BADA 3 aerodynamic configurations, in OPF order."""
 
+OPF_RECORDS = 22
+"""Data records ("CD" lines) of a BADA 3 ASCII OPF file: its format is fixed."""
+
 EngineType = Literal["JET", "TURBOPROP", "PISTON", "ELECTRIC"]
 
 
@@ -157,6 +160,17 @@ def _model_files_exist(directory: Path, model: str) -> bool:
 def _parse_with_pybada(directory: Path, aircraft: str, model: str) -> Any:
     from pyBADA.bada3 import Bada3Aircraft
 
+    opf = directory / f"{model}.OPF"
+    if opf.is_file():
+        # pyBADA's OPF reader never returns on a file with too few records: count them first.
+        with opf.open(encoding="latin-1") as f:
+            records = sum(1 for line in f if line.startswith("CD"))
+        if records < OPF_RECORDS:
+            raise BadaDataError(
+                f"has {records} data records, a BADA 3 OPF has {OPF_RECORDS}: truncated or "
+                "not an OPF file",
+                source=str(opf),
+            )
     try:
         with _quiet():
             ac = Bada3Aircraft(badaVersion="user", acName=aircraft, filePath=str(directory))

@@ -11,7 +11,7 @@ import sys
 
 import typer
 
-from arsim.cli import fuel
+from arsim.cli import fuel, procedure
 from arsim.errors import ArsimUserError
 
 app = typer.Typer(
@@ -22,6 +22,7 @@ app = typer.Typer(
     pretty_exceptions_enable=False,
 )
 app.command("fuel")(fuel.fuel)
+app.add_typer(procedure.app, name="procedure")
 
 
 @app.callback()

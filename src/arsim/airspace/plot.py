@@ -1,0 +1,110 @@
+"""Figure of a procedure: a 3D view of the approach and a top view with the missed approach.
+
+Legs are drawn as straight segments between waypoints (the flown Dubins paths are the
+business of :mod:`arsim.paths`); the holding racetrack is drawn with its turns as arcs.
+Axes are in km; matplotlib is imported here only, with the Agg backend.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from arsim.airspace.procedure import Procedure
+from arsim.airspace.waypoint import Waypoint
+from arsim.atomic import atomic_write
+
+FORMATS = {".png": "png", ".pdf": "pdf", ".svg": "svg"}
+GRID_KM = 20.0
+
+
+def _km(points: list[Waypoint]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    xyz = np.array([(w.x, w.y, w.z) for w in points], dtype=float)
+    return xyz[:, 0] / 1e3, xyz[:, 1] / 1e3, xyz[:, 2]
+
+
+def _ticks(lo: float, hi: float) -> np.ndarray:
+    return np.arange(np.floor(lo / GRID_KM) * GRID_KM, hi + GRID_KM, GRID_KM)
+
+
+def figure(procedure: Procedure) -> Any:
+    """A matplotlib Figure: 3D view (left) and top view (right) of ``procedure``."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from matplotlib.figure import Figure
+
+    p = procedure
+    approach = p.approach
+    missed = [p.mapt, *p.conventional_missed_approach()]
+    runway = [p.runway.threshold, p.runway.end]
+    fig = Figure(figsize=(14.0, 6.5), layout="constrained")
+    fig.suptitle(f"{p.name}: {p.description.splitlines()[0] if p.description else ''}")
+
+    ax3 = fig.add_subplot(1, 2, 1, projection="3d")
+    x, y, z = _km(approach)
+    ax3.plot(x, y, z, color="tab:blue", lw=2, marker="o", ms=3, label="approach")
+    rx, ry, rz = _km(runway)
+    ax3.plot(rx, ry, rz, color="tab:green", lw=4, label=f"runway {p.runway.name}")
+    for w in approach[:-1]:
+        ax3.text(w.x / 1e3, w.y / 1e3, w.z, f" {w.name}", fontsize=8)
+    ax3.text(rx[0], ry[0], rz[0], f" {p.threshold.name}", fontsize=8, color="tab:green")
+    ax3.set_xticks(_ticks(x.min(), x.max()))
+    ax3.set_yticks(_ticks(y.min(), y.max()))
+    ax3.set_xlabel("x east (km)")
+    ax3.set_ylabel("y north (km)")
+    ax3.set_zlabel("altitude MSL (m)")
+    ax3.set_zlim(0, max(z.max() * 1.1, 100.0))
+    ax3.set_title(f"Approach to RWY {p.runway.name} (grid {GRID_KM:.0f} x {GRID_KM:.0f} km)")
+    ax3.legend(loc="upper left", fontsize=8)
+    ax3.view_init(elev=25, azim=-120)
+
+    ax = fig.add_subplot(1, 2, 2)
+    ax.plot(x, y, color="tab:blue", lw=2, marker="o", ms=3, label="approach")
+    mx, my, _ = _km(missed)
+    flown = [w for w in missed if ".H" not in w.name]  # the racetrack is drawn with arcs
+    fx, fy, _ = _km(flown)
+    ax.plot(fx, fy, color="black", lw=1.2, ls=":", label="conventional missed approach")
+    hx, hy = p.holding.polyline()
+    ax.plot(
+        hx / 1e3,
+        hy / 1e3,
+        color="tab:orange",
+        lw=1.5,
+        label=f"holding {p.holding.fix.name} ({p.holding.turns} circuit)",
+    )
+    ax.plot(rx, ry, color="tab:green", lw=4, label=f"runway {p.runway.name}")
+    labelled = {w.name: w for w in [*approach, *missed] if "." not in w.name}
+    for w in labelled.values():
+        offset = (-34, 2) if w.name == p.mapt.name else (4, 4)
+        ax.annotate(
+            w.name, (w.x / 1e3, w.y / 1e3), xytext=offset, textcoords="offset points", fontsize=8
+        )
+    ma = p.missed_approach
+    ax.plot(
+        [ma.mapt.x / 1e3],
+        [ma.mapt.y / 1e3],
+        marker="x",
+        color="tab:red",
+        ms=7,
+        label=f"MAPt ({ma.decision_height / 0.3048:.0f} ft above the threshold)",
+    )
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xticks(_ticks(min(x.min(), mx.min()), max(x.max(), mx.max())))
+    ax.set_yticks(_ticks(min(y.min(), my.min()), max(y.max(), my.max())))
+    ax.grid(True, alpha=0.4)
+    ax.set_xlabel("x east (km)")
+    ax.set_ylabel("y north (km)")
+    o = p.origin
+    ax.set_title(f"Top view (origin {o.lat:.6f}, {o.lon:.6f}, {p.frame.projection})")
+    ax.legend(loc="lower left", fontsize=8)
+    return fig
+
+
+def save_figure(procedure: Procedure, out: Path) -> Path:
+    """Draw ``procedure`` to ``out`` (.png, .pdf or .svg) through a temporary file."""
+    fmt = FORMATS[out.suffix.lower()]
+    fig = figure(procedure)
+    return atomic_write(out, lambda fh: fig.savefig(fh, format=fmt, dpi=130))

@@ -1,0 +1,113 @@
+"""``arsim procedure``: list, export, check and show approach procedures.
+
+Lengths and altitudes are printed in aviation units (NM, ft, kt) next to SI; the files
+themselves are SI (see :mod:`arsim.airspace.procedure_file`).
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from rich.console import Console
+from rich.table import Table
+
+from arsim.airspace import bundled_text, list_procedures, load_procedure
+from arsim.airspace.plot import FORMATS, save_figure
+from arsim.atomic import atomic_write_bytes
+from arsim.errors import ArsimUserError
+from arsim.units import FT, KT, MIN, NM
+
+app = typer.Typer(
+    help="Approach procedures: list the bundled ones, export, check and show them.",
+    no_args_is_help=True,
+    add_completion=False,
+)
+
+Target = Annotated[
+    str, typer.Argument(help="A bundled procedure name (see `arsim procedure list`) or a file.")
+]
+
+
+@app.command("list")
+def list_() -> None:
+    """The bundled procedures, with a one-line description each."""
+    table = Table(title="Bundled procedures")
+    table.add_column("name")
+    table.add_column("description")
+    for info in list_procedures():
+        table.add_row(info.name, info.description)
+    Console().print(table)
+
+
+@app.command()
+def export(
+    name: Annotated[str, typer.Argument(help="A bundled procedure name.")],
+    output: Annotated[Path, typer.Option("-o", "--output", help="File to write (YAML).")],
+    force: Annotated[bool, typer.Option(help="Overwrite an existing file.")] = False,
+) -> None:
+    """Write a bundled procedure file (with its comments) for you to copy and edit."""
+    text = bundled_text(name)
+    _check_output(output, force, "--output")
+    atomic_write_bytes(output, text.encode("utf-8"))
+    typer.echo(f"wrote {output} (edit it, then: arsim procedure check {output})")
+
+
+@app.command()
+def check(procedure: Target) -> None:
+    """Validate a procedure; print a short summary (exit 0) or the first error (exit 2)."""
+    p = load_procedure(procedure)
+    ma, rwy, hold = p.missed_approach, p.runway, p.holding
+    route = p.approach
+    length = sum(math.hypot(b.x - a.x, b.y - a.y) for a, b in itertools.pairwise(route))
+    mapt_dist = math.hypot(p.mapt.x - p.threshold.x, p.mapt.y - p.threshold.y)
+    lines = [
+        f"{p.source}: valid",
+        f"  frame: {p.frame.projection}, origin {p.origin.lat:.6f}, {p.origin.lon:.6f}",
+        f"  approach: {' > '.join(w.name for w in route)} "
+        f"({len(route)} waypoints, {length / NM:.1f} NM; entry {p.entry.name}, IAF {p.iaf.name})",
+        f"  runway {rwy.name}: track {math.degrees(rwy.track):.1f} deg, "
+        f"{rwy.length:.0f} m, elevation {rwy.elevation / FT:.0f} ft",
+        f"  MAPt {p.mapt.name}: {ma.decision_height / FT:.0f} ft above the threshold, "
+        f"{mapt_dist / NM:.2f} NM before it",
+        f"  missed approach: runway track {ma.climb_out_distance / NM:.1f} NM to "
+        f"{ma.climb_out_end.name} ({ma.climb_out_end.z / FT:.0f} ft, "
+        f"{ma.climb_out_end.speed / KT:.0f} kt), direct {hold.fix.name}, hold "
+        f"{math.degrees(hold.inbound_course):03.0f} deg {hold.turn} "
+        f"{hold.leg_time / MIN:g} min x{hold.turns} (R {hold.radius / NM:.2f} NM), "
+        f"then {ma.rejoin.name} and the approach",
+    ]
+    typer.echo("\n".join(lines))
+
+
+@app.command()
+def show(
+    procedure: Target,
+    out: Annotated[Path, typer.Option("--out", "-o", help="Figure to write: .png or .pdf.")],
+) -> None:
+    """Draw the procedure: a 3D view of the approach and a top view with the missed approach."""
+    if out.suffix.lower() not in FORMATS:
+        raise ArsimUserError(
+            f"unsupported figure type {out.suffix or '(none)'!r}; use .png, .pdf or .svg",
+            field="--out",
+        )
+    p = load_procedure(procedure)
+    _check_output(out, True, "--out")  # a figure is regenerated, not edited: overwrite it
+    save_figure(p, out)
+    typer.echo(f"wrote {out}")
+
+
+def _check_output(path: Path, force: bool, option: str) -> None:
+    if path.is_dir():
+        raise ArsimUserError("is a directory", source=str(path), field=option)
+    if path.exists() and not force:
+        raise ArsimUserError(
+            "already exists; use --force to overwrite it", source=str(path), field=option
+        )
+    if not path.parent.is_dir():
+        raise ArsimUserError(
+            f"directory {str(path.parent)!r} does not exist", source=str(path), field=option
+        )

@@ -1,0 +1,106 @@
+"""Throughput of the separation monitor, in pair-records judged per second (prints figures).
+
+Run: ``python benchmarks/separation.py``. Figures depend on the machine; nothing is asserted.
+Traffic: aircraft on straight tracks at 65-130 m/s with random headings, starting in a
+60 NM square between 2000 and 12000 ft, a third of them flagged on final (time rule on,
+Ts = 90 s), one row per aircraft per second.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+
+import numpy as np
+import pandas as pd
+
+from arsim.atc import SeparationMinima, SeparationMonitor, check_separation, check_separation_arrays
+from arsim.units import FT, NM
+
+MINIMA = SeparationMinima(time_s=90.0)
+
+
+def records(n_aircraft: int, n_times: int, seed: int = 0) -> pd.DataFrame:
+    """Random 1 Hz records of n_aircraft aircraft over n_times seconds."""
+    rng = np.random.default_rng(seed)
+    t = np.arange(n_times, dtype=float)[:, None]
+    speed = rng.uniform(65.0, 130.0, n_aircraft)
+    heading = rng.uniform(0.0, 2 * np.pi, n_aircraft)
+    x0, y0 = rng.uniform(-30 * NM, 30 * NM, (2, n_aircraft))
+    final = rng.random(n_aircraft) < 1 / 3
+    dist = rng.uniform(20 * NM, 40 * NM, n_aircraft) - speed * t
+    shape = (n_times, n_aircraft)
+    return pd.DataFrame(
+        {
+            "aircraft": np.tile(np.arange(n_aircraft), n_times),
+            "t_s": np.repeat(t[:, 0], n_aircraft),
+            "x_m": (x0 + speed * np.sin(heading) * t).ravel(),
+            "y_m": (y0 + speed * np.cos(heading) * t).ravel(),
+            "alt_m": np.broadcast_to(rng.uniform(2000 * FT, 12000 * FT, n_aircraft), shape).ravel(),
+            "on_final": np.broadcast_to(final, shape).ravel(),
+            "dist_to_threshold_m": dist.ravel(),
+            "gs_mps": np.broadcast_to(speed, shape).ravel(),
+        }
+    )
+
+
+def best_of(fn: Callable[[], object], repeat: int = 3) -> float:
+    """Shortest wall time of ``repeat`` calls, s."""
+    times = []
+    for _ in range(repeat):
+        start = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - start)
+    return min(times)
+
+
+def per_record(frame: pd.DataFrame) -> None:
+    """The engine's use: one :meth:`SeparationMonitor.update` per record, then a report."""
+    monitor = SeparationMonitor(MINIMA)
+    n_aircraft = int(frame["aircraft"].nunique())
+    cols = [frame[c].to_numpy() for c in ("t_s", "aircraft", "x_m", "y_m", "alt_m")]
+    final, dist, gs = (frame[c].to_numpy() for c in ("on_final", "dist_to_threshold_m", "gs_mps"))
+    for lo in range(0, len(frame), n_aircraft):
+        sl = slice(lo, lo + n_aircraft)
+        t, ids, x, y, alt = (c[sl] for c in cols)
+        monitor.update(
+            t, ids, x, y, alt, on_final=final[sl], dist_to_threshold_m=dist[sl], speed_mps=gs[sl]
+        )
+    monitor.report()
+
+
+def scenario(n_aircraft: int, n_times: int) -> None:
+    """Print the figures of one scenario."""
+    frame = records(n_aircraft, n_times)
+    pairs = n_aircraft * (n_aircraft - 1) // 2 * n_times
+    cols = [frame[c].to_numpy() for c in ("t_s", "aircraft", "x_m", "y_m", "alt_m")]
+    extra = {
+        "on_final": frame["on_final"].to_numpy(),
+        "dist_to_threshold_m": frame["dist_to_threshold_m"].to_numpy(),
+        "speed_mps": frame["gs_mps"].to_numpy(),
+    }
+    report = check_separation(frame, MINIMA)
+    print(
+        f"{n_aircraft} aircraft x {n_times} s: {pairs:,} pair-records, "
+        f"{len(report.conflicts):,} conflict episodes"
+    )
+    rows = [
+        ("check_separation (DataFrame)", best_of(lambda: check_separation(frame, MINIMA))),
+        (
+            "check_separation_arrays",
+            best_of(lambda: check_separation_arrays(*cols, **extra, minima=MINIMA)),
+        ),
+        ("SeparationMonitor, one update per record", best_of(lambda: per_record(frame))),
+    ]
+    for name, seconds in rows:
+        print(f"  {name:<44} {seconds * 1e3:9.1f} ms  {pairs / seconds:14,.0f} pairs/s")
+
+
+def main() -> None:
+    """Print pair-records per second for 40 aircraft x 3600 s and 1000 aircraft x 60 s."""
+    scenario(40, 3600)
+    scenario(1000, 60)
+
+
+if __name__ == "__main__":
+    main()

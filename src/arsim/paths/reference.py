@@ -1,0 +1,361 @@
+"""The 4D reference trajectory: the ideal ("simulated") aircraft flying a waypoint sequence.
+
+Frame: x east, y north, alt above MSL (m); heading in radians clockwise from north.
+
+Horizontal path: leg by leg, from the current pose, the shortest path to the next
+waypoint with free final heading (:func:`arsim.paths.dubins.path_to_point`: a turn, then
+a straight to the waypoint); the next leg starts at the waypoint with the arrival heading.
+The turn radius of a leg is ``turn_radius(v, bank)`` with v the faster of the leg's
+waypoint speed and the speed the leg starts at (the turn comes before the speed change).
+
+Speed rule (the paper is silent): the waypoint speed s_i is the horizontal speed to fly
+to waypoint i, so the change towards s_i starts at the beginning of the leg (at waypoint
+i-1) at the constant rate ``max_accel`` (v^2 = v0^2 + 2 a (s - s0)), then holds s_i; a
+change not finished on its leg goes on into the next leg towards that leg's speed.
+
+Altitude is linear in along-path (horizontal) distance between waypoint altitudes.
+``distance`` is the horizontal along-path distance; ``ground_speed`` its rate (what the
+waypoints give); ``tas`` the speed along the 3D path, ground_speed sqrt(1 + slope^2)
+(no wind). Times before ``t0`` or after the end give the start or end state (clamped).
+
+Every piece of the trajectory has constant acceleration, curvature and climb gradient, so
+position, time and distance are closed forms: s = s_k + v_k tau + a tau^2 / 2 and
+tau = 2 (s - s_k) / (v_k + v(s)); queries are one ``searchsorted`` and array arithmetic.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, NamedTuple
+
+import numpy as np
+import numpy.typing as npt
+
+from arsim.errors import InputRangeError
+from arsim.paths.dubins import NOMINAL_BANK, DubinsPath, path_to_point, turn_radius
+from arsim.paths.segments import FloatArray, Pose, SegmentTable, advance, locate
+
+if TYPE_CHECKING:
+    from arsim.airspace.waypoint import Waypoint
+
+ArrayLike = npt.ArrayLike
+
+DEFAULT_MAX_ACCEL = 0.5
+"""Default bound on the longitudinal (horizontal) acceleration of the ideal aircraft, m/s^2."""
+
+
+class TrajectoryPieces(NamedTuple):
+    """The trajectory as pieces of constant curvature, gradient and acceleration.
+
+    Per piece: start distance s0 (m), start pose x0, y0 (m), heading0 (rad, unwrapped),
+    curvature (1/m, > 0 right), altitude z0 (m) and gradient slope (dz/ds) at its start,
+    ground speed v0 (m/s) at its start, acceleration accel (m/s^2), start time tau0 (s
+    after t0). What a path follower needs, as read-only arrays.
+    """
+
+    s0: FloatArray
+    x0: FloatArray
+    y0: FloatArray
+    heading0: FloatArray
+    curvature: FloatArray
+    z0: FloatArray
+    slope: FloatArray
+    v0: FloatArray
+    accel: FloatArray
+    tau0: FloatArray
+
+
+class TrajectoryState(NamedTuple):
+    """State of the ideal aircraft, arrays broadcast like the query times.
+
+    x, y, alt (m); heading (rad in [0, 2 pi), clockwise from north); tas (m/s, along the
+    3D path); ground_speed (m/s, horizontal); alt_rate (m/s); distance (m, horizontal
+    along-path from the start).
+    """
+
+    x: FloatArray
+    y: FloatArray
+    alt: FloatArray
+    heading: FloatArray
+    tas: FloatArray
+    ground_speed: FloatArray
+    alt_rate: FloatArray
+    distance: FloatArray
+
+
+def _speed_pieces(
+    lengths: Sequence[float], speeds: Sequence[float], v_start: float, max_accel: float
+) -> tuple[list[float], list[float], list[float]]:
+    """Start distance (m), start speed (m/s) and acceleration (m/s^2) of each speed piece."""
+    s0: list[float] = []
+    v0: list[float] = []
+    acc: list[float] = []
+    s_leg, v = 0.0, v_start
+    for length, target in zip(lengths, speeds, strict=True):
+        s, end = s_leg, s_leg + length
+        if v != target and length > 0.0:
+            a = math.copysign(max_accel, target - v)
+            need = abs(target * target - v * v) / (2.0 * max_accel)
+            s0.append(s)
+            v0.append(v)
+            acc.append(a)
+            if need < length:
+                s, v = s + need, target
+            else:
+                s, v = end, math.sqrt(max(v * v + 2.0 * a * length, 0.0))
+        if s < end:
+            s0.append(s)
+            v0.append(v)
+            acc.append(0.0)
+        s_leg = end
+    if not s0:
+        s0, v0, acc = [0.0], [v_start], [0.0]
+    return s0, v0, acc
+
+
+def _geometry(legs: Sequence[DubinsPath], leg_s0: FloatArray) -> SegmentTable:
+    """The positive-length segments of all legs end to end, as one table from distance 0."""
+    parts = []
+    for leg, s_leg in zip(legs, leg_s0, strict=False):
+        keep = np.asarray(leg.segments) > 0.0
+        table = leg.table
+        parts.append([s_leg + table.s0[keep], *(col[keep] for col in table[1:])])
+    columns = [np.concatenate(col) for col in zip(*parts, strict=True)]
+    if len(columns[0]) == 0:
+        return SegmentTable(*(np.array([v]) for v in (0.0, *legs[0].start, 0.0)))
+    return SegmentTable(*columns)
+
+
+class ReferenceTrajectory:
+    """Ideal 4D trajectory through ``waypoints`` from ``start`` (x, y, heading), at time t0.
+
+    Without ``start`` the trajectory begins at the first waypoint, heading to the second.
+    ``start_alt`` (m) and ``start_speed`` (m/s) default to the first waypoint's altitude
+    and speed; ``bank`` (rad) sets the turn radius of each leg from its speed;
+    ``max_accel`` (m/s^2) bounds speed changes. ``transit_only`` is passed to
+    :func:`~arsim.paths.dubins.path_to_point`. A waypoint name that occurs twice is
+    looked up at its first occurrence; a waypoint at the previous point's horizontal
+    position but at another altitude is an error (no distance to climb or descend on).
+    """
+
+    def __init__(
+        self,
+        waypoints: Sequence[Waypoint],
+        start: Sequence[float] | None = None,
+        *,
+        start_alt: float | None = None,
+        start_speed: float | None = None,
+        t0: float = 0.0,
+        bank: float = NOMINAL_BANK,
+        max_accel: float = DEFAULT_MAX_ACCEL,
+        transit_only: bool = False,
+    ):
+        wps = tuple(waypoints)
+        if len(wps) < (2 if start is None else 1):
+            raise InputRangeError("needs at least one leg to fly", field="waypoints")
+        for wp in wps:
+            if not (wp.speed > 0.0 and math.isfinite(wp.speed)):
+                raise InputRangeError(f"speed must be positive, got {wp.speed}", field=wp.name)
+        if not max_accel > 0.0:
+            raise InputRangeError("must be positive", field="max_accel")
+        if start is None:
+            first, second = wps[0], wps[1]
+            pose: Pose = (first.x, first.y, math.atan2(second.x - first.x, second.y - first.y))
+            targets = wps[1:]
+        else:
+            pose = (float(start[0]), float(start[1]), float(start[2]))
+            targets = wps
+        z_start = wps[0].z if start_alt is None else float(start_alt)
+        v_start = wps[0].speed if start_speed is None else float(start_speed)
+        if not v_start > 0.0:
+            raise InputRangeError("must be positive", field="start_speed")
+
+        self.waypoints = wps
+        self.start: Pose = pose
+        self.bank = float(bank)
+        self.max_accel = float(max_accel)
+        self._t0 = float(t0)
+
+        # A leg's turn is flown at its start, before the speed change towards the leg's
+        # waypoint speed is done: its radius is that of the faster of the two speeds, so
+        # the ideal aircraft never banks beyond ``bank`` (a slower leg would need more).
+        legs: list[DubinsPath] = []
+        v_turn = v_start
+        for wp in targets:
+            radius = float(turn_radius(max(v_turn, wp.speed), bank))
+            leg = path_to_point(pose, (wp.x, wp.y), radius, transit_only=transit_only)
+            legs.append(leg)
+            pose = (wp.x, wp.y, leg.end[2])
+            v_turn = wp.speed
+        self.legs: tuple[DubinsPath, ...] = tuple(legs)
+        lengths = [leg.length for leg in legs]
+        leg_s0 = np.concatenate(([0.0], np.cumsum(lengths)))
+        self.length = float(leg_s0[-1])
+
+        # Geometry table: the straights and arcs of all legs, end to end.
+        g_s0, g_x0, g_y0, g_h0, g_k = _geometry(legs, leg_s0)
+
+        # Altitude table: linear in distance over each positive-length leg.
+        z = [z_start] + [wp.z for wp in targets]
+        for i, wp in enumerate(targets):
+            if lengths[i] == 0.0 and z[i + 1] != z[i]:
+                raise InputRangeError(
+                    "changes altitude without moving from the previous point", field=wp.name
+                )
+        alt_rows = [
+            (leg_s0[i], z[i], (z[i + 1] - z[i]) / lengths[i])
+            for i in range(len(legs))
+            if lengths[i] > 0.0
+        ] or [(0.0, z[-1], 0.0)]
+        a_s0, a_z0, a_slope = (np.array(col, dtype=float) for col in zip(*alt_rows, strict=True))
+
+        # Speed table: constant-acceleration pieces and the time at each piece start.
+        p_s0, p_v0, p_a = (
+            np.array(col, dtype=float)
+            for col in _speed_pieces(lengths, [wp.speed for wp in targets], v_start, max_accel)
+        )
+        p_ds = np.diff(np.append(p_s0, self.length))
+        p_v1 = np.sqrt(np.maximum(p_v0**2 + 2.0 * p_a * p_ds, 0.0))
+        p_t0 = np.concatenate(([0.0], np.cumsum(2.0 * p_ds / (p_v0 + p_v1))))
+
+        # One table over the union of breakpoints: each piece has constant a, kappa, slope.
+        s0 = np.unique(np.concatenate((g_s0, a_s0, p_s0)))
+        s0 = s0[(s0 < self.length) | (s0 == 0.0)]
+        g, al, p = locate(g_s0, s0), locate(a_s0, s0), locate(p_s0, s0)
+        x0, y0, h0 = advance(g_x0[g], g_y0[g], g_h0[g], g_k[g], s0 - g_s0[g])
+        dsp = s0 - p_s0[p]
+        v0 = np.sqrt(np.maximum(p_v0[p] ** 2 + 2.0 * p_a[p] * dsp, 0.0))
+        tau0 = p_t0[p] + 2.0 * dsp / (p_v0[p] + v0)
+        self._s0, self._tau0, self._v0, self._a = s0, tau0, v0, p_a[p]
+        self._x0, self._y0, self._h0, self._k = x0, y0, h0, g_k[g]
+        self._slope = a_slope[al]
+        self._z0 = a_z0[al] + self._slope * (s0 - a_s0[al])
+        self.duration = float(self._tau_at(np.array(self.length)))
+
+        self._wp_s = np.concatenate(([0.0], leg_s0[1:])) if start is None else leg_s0[1:]
+        self._wp_tau = self._tau_at(self._wp_s)
+        names = [wp.name for wp in wps]
+        self._index = {name: names.index(name) for name in names}
+        for array in vars(self).values():
+            if isinstance(array, np.ndarray):
+                array.flags.writeable = False
+
+    # -- time ---------------------------------------------------------------------------
+
+    @property
+    def t0(self) -> float:
+        """Start time, s: the ideal aircraft is at ``start`` at t0."""
+        return self._t0
+
+    @property
+    def t_end(self) -> float:
+        """End time, s: arrival at the last waypoint."""
+        return self._t0 + self.duration
+
+    def shifted(self, dt: float) -> ReferenceTrajectory:
+        """The same trajectory flown dt seconds later (shares the arrays, no recomputation)."""
+        other = copy.copy(self)
+        other._t0 = self._t0 + float(dt)
+        return other
+
+    @property
+    def waypoint_distances(self) -> FloatArray:
+        """Along-path distance, m, at which each waypoint of the sequence is reached."""
+        return self._wp_s.copy()
+
+    @property
+    def etas(self) -> FloatArray:
+        """Time, s, at which each waypoint of the sequence is reached."""
+        return self._t0 + self._wp_tau
+
+    def eta(self, name: str) -> float:
+        """Time, s, at which the waypoint named ``name`` is reached (first occurrence)."""
+        try:
+            i = self._index[name]
+        except KeyError:
+            raise KeyError(f"no waypoint {name!r} in this trajectory") from None
+        return self._t0 + float(self._wp_tau[i])
+
+    @property
+    def eta_threshold(self) -> float:
+        """Time, s, at the last waypoint of the sequence (the threshold of an approach)."""
+        return self.t_end
+
+    # -- queries ------------------------------------------------------------------------
+
+    def _tau_at(self, s: FloatArray) -> FloatArray:
+        """Time since t0, s, at along-path distances s (m, within [0, length])."""
+        k = locate(self._s0, s)
+        ds = s - self._s0[k]
+        v = np.sqrt(np.maximum(self._v0[k] ** 2 + 2.0 * self._a[k] * ds, 0.0))
+        return self._tau0[k] + 2.0 * ds / (self._v0[k] + v)
+
+    def time_at_distance(self, s: ArrayLike) -> FloatArray:
+        """Time, s, at which the along-path distance s (m, clipped to [0, length]) is reached."""
+        return self._t0 + self._tau_at(np.clip(np.asarray(s, dtype=float), 0.0, self.length))
+
+    def _pieces_at_time(self, t: ArrayLike) -> tuple[npt.NDArray[np.intp], FloatArray]:
+        """Piece index and time into the piece, s, at times t (clamped to the trajectory)."""
+        tau = np.clip(np.asarray(t, dtype=float) - self._t0, 0.0, self.duration)
+        k = locate(self._tau0, tau)
+        return k, tau - self._tau0[k]
+
+    def distance_at_time(self, t: ArrayLike) -> FloatArray:
+        """Along-path distance, m, at times t (s, clamped to [t0, t_end])."""
+        k, dt = self._pieces_at_time(t)
+        ds = self._v0[k] * dt + 0.5 * self._a[k] * dt * dt
+        return np.minimum(self._s0[k] + ds, self.length)
+
+    def _state(self, k: npt.NDArray[np.intp], ds: FloatArray, v: FloatArray) -> TrajectoryState:
+        """State ds (m) into piece k, flying at ground speed v (m/s)."""
+        x, y, h = advance(self._x0[k], self._y0[k], self._h0[k], self._k[k], ds)
+        slope = self._slope[k]
+        return TrajectoryState(
+            x=x,
+            y=y,
+            alt=self._z0[k] + slope * ds,
+            heading=np.mod(h, 2.0 * math.pi),
+            tas=v * np.sqrt(1.0 + slope * slope),
+            ground_speed=v,
+            alt_rate=slope * v,
+            distance=self._s0[k] + ds,
+        )
+
+    def state_at(self, t: ArrayLike) -> TrajectoryState:
+        """State at times t (s); before t0 the start state, after t_end the end state."""
+        k, dt = self._pieces_at_time(t)
+        ds = np.minimum(self._v0[k] * dt + 0.5 * self._a[k] * dt * dt, self.length - self._s0[k])
+        return self._state(k, ds, self._v0[k] + self._a[k] * dt)
+
+    def state_at_distance(self, s: ArrayLike) -> TrajectoryState:
+        """State at along-path distances s (m, clipped to [0, length])."""
+        s = np.clip(np.asarray(s, dtype=float), 0.0, self.length)
+        k = locate(self._s0, s)
+        ds = s - self._s0[k]
+        v = np.sqrt(np.maximum(self._v0[k] ** 2 + 2.0 * self._a[k] * ds, 0.0))
+        return self._state(k, ds, v)
+
+    @property
+    def pieces(self) -> TrajectoryPieces:
+        """The pieces of the trajectory (read-only arrays, see :class:`TrajectoryPieces`)."""
+        return TrajectoryPieces(
+            self._s0,
+            self._x0,
+            self._y0,
+            self._h0,
+            self._k,
+            self._z0,
+            self._slope,
+            self._v0,
+            self._a,
+            self._tau0,
+        )
+
+    def __repr__(self) -> str:
+        names = " ".join(wp.name for wp in self.waypoints)
+        return (
+            f"ReferenceTrajectory({names}; length {self.length:.1f} m, "
+            f"t0 {self._t0:.1f} s, duration {self.duration:.1f} s)"
+        )

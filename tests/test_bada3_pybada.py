@@ -105,3 +105,18 @@ def test_fuel_flow_by_phase_equals_pybada(
     np.testing.assert_allclose(
         a320.fuel_flow(s["tas"][high], s["alt"][high], -5.0, s["thrust"][high]), idle, rtol=1e-12
     )
+
+
+@pytest.mark.parametrize("aircraft", ["A320", "AT72", "C172"])
+def test_max_climb_thrust_equals_pybada(
+    aircraft: str, demo_dir: Path, states: dict[str, np.ndarray]
+) -> None:
+    perf = Bada3Performance.load(aircraft)
+    ref = _pybada(aircraft, demo_dir)
+    s = states
+    expected = [
+        ref.TMax(h, dt, "MCMB", v) for h, dt, v in zip(s["alt"], s["dt"], s["tas"], strict=True)
+    ]
+    np.testing.assert_allclose(
+        perf.max_climb_thrust(s["alt"], s["tas"], s["dt"]), expected, rtol=1e-6, atol=1e-3
+    )

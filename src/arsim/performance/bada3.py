@@ -153,6 +153,27 @@ class Bada3Performance:
         drag = (cd0 + cd2 * cl * cl) * q_s
         return drag + m * (G0 * hdot / v + np.asarray(tas_rate, dtype=float))
 
+    def max_climb_thrust(
+        self, alt: ArrayLike, tas: ArrayLike, delta_temp: ArrayLike = 0.0
+    ) -> FloatArray:
+        """Maximum climb thrust, N (BADA 3 eq. 3.7-1..3; jet: Ctc1 (1 - Hp/Ctc2 + Ctc3 Hp^2)).
+
+        alt m (pressure altitude), tas m/s, delta_temp K; the temperature correction
+        (1 - Ctc5 (dT - Ctc4)) is bounded to [0.6, 1] as BADA 3 bounds it.
+        """
+        c = self.coefficients
+        c1, c2, c3, c4, c5 = c.ctc
+        h_ft = np.asarray(alt, dtype=float) / FT
+        v_kt = np.asarray(tas, dtype=float) / KT
+        if c.engine_type == "JET":
+            t_isa = c1 * (1.0 - h_ft / c2 + c3 * h_ft * h_ft)
+        elif c.engine_type == "TURBOPROP":
+            t_isa = c1 / v_kt * (1.0 - h_ft / c2) + c3
+        else:
+            t_isa = c1 * (1.0 - h_ft / c2) + c3 / v_kt
+        correction = np.clip(max(c5, 0.0) * (np.asarray(delta_temp, dtype=float) - c4), 0.0, 0.4)
+        return t_isa * (1.0 - correction)
+
     # --- Algorithm 2 -------------------------------------------------------------------
 
     def nominal_fuel_flow(self, tas: ArrayLike, thrust: ArrayLike) -> FloatArray:

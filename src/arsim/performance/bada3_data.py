@@ -69,6 +69,8 @@ class Bada3Coefficients:
     """2nd descent (idle) fuel flow coefficient, ft."""
     cfcr: float
     """Cruise fuel flow correction coefficient, dimensionless."""
+    ctc: tuple[float, float, float, float, float]
+    """Max climb thrust coefficients Ctc1..Ctc5 (jet: N, ft, 1/ft^2, K, 1/K)."""
     vmo_kcas: float
     mmo: float
     max_alt_ft: float
@@ -205,6 +207,7 @@ def _coefficients_from(
             cf3=float(ac.CfDes[0]),
             cf4=float(ac.CfDes[1]),
             cfcr=float(ac.CfCrz),
+            ctc=tuple(float(v) for v in ac.Ct[:5]),
             vmo_kcas=float(ac.VMO),
             mmo=float(ac.MMO),
             max_alt_ft=float(ac.hmo),

@@ -1,0 +1,64 @@
+"""What ATC tells an aircraft that aborts its landing at the MAPt.
+
+ATC reads the traffic and the procedure and hands out waypoint sequences; it never
+integrates dynamics (the engine builds the reference trajectory and the aircraft flies it).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any, Protocol
+
+from arsim.airspace import Procedure, Waypoint
+from arsim.paths import ReferenceTrajectory
+
+
+@dataclass(frozen=True)
+class MissedApproachContext:
+    """What ATC knows when an aircraft declares a missed approach at the MAPt.
+
+    pose (x, y, heading: m, m, rad), alt (m) and speed (m/s, horizontal) of the aborting
+    aircraft at time t (s); ``flow`` the ideal trajectories ATC predicts the other
+    arrivals with (index = aircraft id; None for one that has landed or is not in the
+    flow); ``spacing_s`` the flow's spacing Ts.
+    """
+
+    procedure: Procedure
+    t: float
+    aircraft: int
+    pose: tuple[float, float, float]
+    alt: float
+    speed: float
+    flow: Sequence[ReferenceTrajectory | None]
+    spacing_s: float
+
+
+@dataclass(frozen=True)
+class Clearance:
+    """Waypoints to fly from the aircraft's present position, and what they are for."""
+
+    procedure: str
+    """``conventional`` or ``ars``."""
+    waypoints: tuple[Waypoint, ...]
+    details: dict[str, Any] = field(default_factory=dict)
+    """What the controller worked out (for ARS: gap, ghost, reinjection point)."""
+
+
+class MissedApproachPolicy(Protocol):
+    """How ATC handles a missed approach: the clearance for the aborting aircraft."""
+
+    name: str
+
+    def clearance(self, ctx: MissedApproachContext) -> Clearance: ...
+
+
+class ConventionalMissedApproach:
+    """The charted procedure: climb-out on runway track, XILVI, hold, TOLSU, approach again."""
+
+    name = "conventional"
+
+    def clearance(self, ctx: MissedApproachContext) -> Clearance:
+        """The whole conventional missed approach from the MAPt back to the threshold."""
+        waypoints = ctx.procedure.conventional_missed_approach(include_mapt=True)
+        return Clearance(self.name, tuple(waypoints))

@@ -1,0 +1,99 @@
+"""``arsim simulate``: one missed-approach scenario, its trajectories and its summary."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from rich.console import Console
+from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+from arsim.errors import ArsimUserError
+from arsim.sim import Scenario, Simulation, SimulationError, write_outputs
+from arsim.sim.scenario import MissedApproachName
+
+
+def simulate(
+    out: Annotated[
+        Path, typer.Option("--out", help="Directory for trajectories.parquet and summary.json.")
+    ],
+    procedure: Annotated[
+        str, typer.Option(help="Bundled procedure name or procedure file.")
+    ] = "lemg-rwy13",
+    spacing_s: Annotated[float, typer.Option(help="Spacing Ts between arrivals, s.")] = 90.0,
+    aircraft_to_gap: Annotated[
+        int, typer.Option(help="Aircraft between the aborting one and the gap.")
+    ] = 4,
+    missed_approach: Annotated[
+        str, typer.Option(help="conventional, ars, or none (the nominal flow).")
+    ] = "conventional",
+    aircraft: Annotated[str, typer.Option(help="ICAO aircraft designator.")] = "A320",
+    bada_dir: Annotated[
+        Path | None,
+        typer.Option(help="Directory of your BADA 3 files [default: pyBADA's demo data]."),
+    ] = None,
+    dt_s: Annotated[float, typer.Option(help="Time step, s (1 s or a divisor of it).")] = 1.0,
+    mass_kg: Annotated[
+        float | None, typer.Option(help="Mass, kg [default: BADA reference mass].")
+    ] = None,
+    variable_mass: Annotated[
+        bool,
+        typer.Option(
+            help="Let the mass decrease with the fuel burnt (the paper keeps it constant)."
+        ),
+    ] = False,
+) -> None:
+    """Fly the arrival flow with one missed approach; write the 1 Hz records and a summary."""
+    if missed_approach not in ("conventional", "ars", "none"):
+        raise ArsimUserError(
+            f"must be conventional, ars or none, got {missed_approach!r}", field="--missed-approach"
+        )
+    if out.exists() and not out.is_dir():
+        raise ArsimUserError(f"{out} exists and is not a directory", field="--out")
+    policy_name: MissedApproachName = missed_approach  # type: ignore[assignment]
+    scenario = Scenario(
+        procedure=procedure,
+        spacing_s=spacing_s,
+        aircraft_to_gap=aircraft_to_gap,
+        missed_approach=policy_name,
+        aircraft=aircraft,
+        bada_dir=bada_dir,
+        dt_s=dt_s,
+        mass_kg=mass_kg,
+        constant_mass=not variable_mass,
+    )
+    sim = Simulation(scenario)
+    err = Console(stderr=True)
+    with Progress(
+        TextColumn("simulating"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TextColumn("landed"),
+        TimeElapsedColumn(),
+        console=err,
+        transient=True,
+    ) as bar:
+        task = bar.add_task("run", total=scenario.n_aircraft)
+        try:
+            result = sim.run(lambda done, total: bar.update(task, completed=done))
+        except SimulationError as exc:
+            bar.stop()
+            err.print(f"error: simulation failed, nothing written: {exc}", soft_wrap=True)
+            raise typer.Exit(1) from None
+    summary = write_outputs(result, out)
+    con = Console()
+    con.print(f"wrote {out / 'trajectories.parquet'} and {out / 'summary.json'}")
+    if summary["mapt_to_mapt_s"] is not None:
+        con.print(
+            f"{summary['missed_approach']} missed approach of aircraft "
+            f"{summary['missed_aircraft']}: "
+            f"MAPt to MAPt {summary['mapt_to_mapt_s']:.0f} s "
+            f"({summary['mapt_to_mapt_s'] / 60:.1f} min), "
+            f"{summary['mapt_to_mapt_fuel_kg']:.0f} kg fuel, {summary['co2_kg']:.0f} kg CO2"
+        )
+    sep = summary["separation"]
+    con.print(
+        f"{len(summary['landed'])}/{summary['n_aircraft']} landed; "
+        f"separation: {len(sep['conflicts'])} conflict(s)"
+    )

@@ -1,0 +1,193 @@
+"""The flyable ("real") aircraft: point-mass dynamics of every aircraft as columns of arrays.
+
+State per aircraft (SI): x, y (m), alt (m MSL), heading (rad clockwise from north), gs
+(horizontal speed, m/s; no wind, so also the horizontal airspeed), bank (rad), mass and
+fuel burnt (kg), and its progress on its route (current piece, distance in it). One
+``step(dt)`` advances them all with a few array operations:
+
+- lateral: heading rate g tan(phi)/V, the bank following the guidance command within
+  +-``max_bank`` and at most ``roll_rate`` per second;
+- vertical: h_dot = gradient * V + (z_ref - h)/tau, within [``min_vs``, the BADA 3 maximum
+  climb rate (T_max_climb - D - m V_dot) V / (m g)]; a level target within 0.5 m is held
+  exactly, so level flight has h_dot = 0 and Algorithm 2 never sees a spurious descent;
+- speed: V_dot = reference acceleration + (V_ref - V)/tau, within +-``max_accel``;
+- performance: BADA 3 thrust and fuel flow from the flown TAS sqrt(V^2 + h_dot^2), V_dot,
+  gamma = atan(h_dot/V), h, h_dot and bank; mass decreases with the fuel burnt unless
+  ``constant_mass`` (the paper keeps it constant).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import numpy.typing as npt
+
+from arsim.flight.guidance import (
+    GuidanceGains,
+    Projection,
+    bank_for_heading_rate,
+    heading_rate_command,
+    project,
+)
+from arsim.flight.routes import RouteTable
+from arsim.performance import Bada3Performance
+from arsim.units import FPM, G0
+
+FloatArray = npt.NDArray[np.float64]
+IntArray = npt.NDArray[np.intp]
+BoolArray = npt.NDArray[np.bool_]
+
+
+@dataclass(frozen=True)
+class FlightLimits:
+    """Bounds of the flyable aircraft (transport-category values; BADA gives the climb rate)."""
+
+    max_bank: float = math.radians(30.0)
+    """Largest bank the autopilot commands, rad (nominal turns are flown at 25 deg)."""
+    roll_rate: float = math.radians(5.0)
+    """Largest roll rate, rad/s."""
+    max_accel: float = 0.6
+    """Largest longitudinal acceleration or deceleration, m/s^2."""
+    min_vs: float = -3000.0 * FPM
+    """Fastest descent, m/s."""
+    max_vs: float = 4000.0 * FPM
+    """Fastest climb, m/s, when BADA's maximum climb thrust allows even more."""
+
+
+@dataclass
+class Fleet:
+    """All aircraft of a simulation, active or not, as arrays of length n."""
+
+    n: int
+    performance: Bada3Performance
+    routes: RouteTable
+    limits: FlightLimits = field(default_factory=FlightLimits)
+    gains: GuidanceGains = field(default_factory=GuidanceGains)
+    constant_mass: bool = True
+    delta_temp: float = 0.0
+
+    def __post_init__(self) -> None:
+        z = np.zeros(self.n)
+        self.active: BoolArray = np.zeros(self.n, dtype=bool)
+        self.x, self.y, self.alt, self.heading = z.copy(), z.copy(), z.copy(), z.copy()
+        self.gs, self.bank, self.mass, self.fuel = z.copy(), z.copy(), z.copy(), z.copy()
+        self.piece: IntArray = np.zeros(self.n, dtype=np.intp)
+        self.last_piece: IntArray = np.zeros(self.n, dtype=np.intp)
+        self.route: IntArray = np.zeros(self.n, dtype=np.intp)
+        self.ds = z.copy()
+        """Distance flown along the current piece, m."""
+        # Quantities of the last step, for the records.
+        self.cross, self.alt_rate, self.gs_rate = z.copy(), z.copy(), z.copy()
+        self.thrust, self.fuel_flow = z.copy(), z.copy()
+        self.config = np.zeros(self.n, dtype=np.int8)
+
+    # -- routes -------------------------------------------------------------------------
+
+    def assign(self, i: int, route: int) -> None:
+        """Put aircraft i at the start of ``route`` (its current position need not be there)."""
+        self.route[i] = route
+        self.piece[i] = self.routes.first_piece(route)
+        self.last_piece[i] = self.routes.last_piece(route)
+        self.ds[i] = 0.0
+
+    def spawn(self, i: int, route: int, mass: float) -> None:
+        """Activate aircraft i at the start pose, altitude and speed of ``route``."""
+        r = self.routes
+        self.assign(i, route)
+        k = self.piece[i]
+        self.x[i], self.y[i], self.heading[i] = r.x0[k], r.y0[k], r.heading0[k]
+        self.alt[i], self.gs[i], self.bank[i] = r.z0[k], r.v0[k], 0.0
+        self.mass[i], self.fuel[i] = mass, 0.0
+        self.active[i] = True
+
+    def progress(self) -> FloatArray:
+        """Along-route distance of every aircraft from the start of its route, m."""
+        return self.routes.s0[self.piece] + self.ds
+
+    def finished(self) -> BoolArray:
+        """Active aircraft that have flown past the end of their route."""
+        end = self.routes.s_end[self.last_piece]
+        return self.active & (self.piece == self.last_piece) & (self.progress() >= end)
+
+    # -- dynamics -----------------------------------------------------------------------
+
+    def _locate(self, idx: IntArray, dt: float) -> Projection:
+        """Project aircraft idx on their pieces, moving on to the next piece when past one."""
+        r = self.routes
+        while True:
+            k = self.piece[idx]
+            proj = project(r, k, self.x[idx], self.y[idx], self.ds[idx] + self.gs[idx] * dt)
+            past = (proj.ds >= r.s_end[k] - r.s0[k]) & (k < self.last_piece[idx])
+            if not np.any(past):
+                return proj
+            moved = idx[past]
+            self.ds[moved] -= r.s_end[self.piece[moved]] - r.s0[self.piece[moved]]
+            self.piece[moved] += 1
+
+    def step(self, dt: float) -> None:
+        """Advance every active aircraft by dt seconds."""
+        idx = np.flatnonzero(self.active)
+        if idx.size == 0:
+            return
+        r, lim, gains = self.routes, self.limits, self.gains
+        proj = self._locate(idx, dt)
+        k = self.piece[idx]
+        self.ds[idx] = proj.ds
+        v = self.gs[idx]
+
+        # Lateral: curvature a few seconds ahead (the next piece if that is where it is).
+        ahead = proj.ds + v * gains.anticipation_s
+        nxt = np.where((ahead > r.s_end[k] - r.s0[k]) & (k < self.last_piece[idx]), k + 1, k)
+        psi_dot = heading_rate_command(gains, v, self.heading[idx], proj, r.curvature[nxt])
+        bank_cmd = np.clip(bank_for_heading_rate(v, psi_dot), -lim.max_bank, lim.max_bank)
+        bank = self.bank[idx]
+        bank = bank + np.clip(bank_cmd - bank, -lim.roll_rate * dt, lim.roll_rate * dt)
+
+        # Speed along the reference profile v(s)^2 = v0^2 + 2 a ds.
+        ds_piece = np.maximum(proj.ds, 0.0)
+        a_ref = r.accel[k]
+        v_ref = np.sqrt(np.maximum(r.v0[k] ** 2 + 2.0 * a_ref * ds_piece, 1.0))
+        gs_rate = np.clip(
+            a_ref * v / v_ref + (v_ref - v) / gains.speed_time_s, -lim.max_accel, lim.max_accel
+        )
+
+        # Vertical: gradient times speed plus the altitude error, within the envelope.
+        slope = r.slope[k]
+        z_ref = r.z0[k] + slope * ds_piece
+        error = z_ref - self.alt[idx]
+        vs = slope * v + error / gains.altitude_time_s
+        mass = self.mass[idx]
+        perf = self.performance
+        level_drag = perf.thrust(v, 0.0, 0.0, self.alt[idx], 0.0, mass, bank, self.delta_temp)
+        t_max = perf.max_climb_thrust(self.alt[idx], v, self.delta_temp)
+        vs_max = np.clip((t_max - level_drag - mass * gs_rate) * v / (mass * G0), 0.0, lim.max_vs)
+        vs = np.clip(vs, lim.min_vs, vs_max)
+        hold = (slope == 0.0) & (np.abs(error) < gains.altitude_capture_m)
+        vs = np.where(hold, 0.0, vs)
+
+        # Performance on the flown state (Algorithms 1-2).
+        tas = np.hypot(v, vs)
+        gamma = np.arctan2(vs, v)
+        thrust = perf.thrust(tas, gs_rate, gamma, self.alt[idx], vs, mass, bank, self.delta_temp)
+        flow = perf.fuel_flow(tas, self.alt[idx], vs, thrust)
+
+        # Integrate: heading first, position on the mean heading of the step.
+        heading = self.heading[idx]
+        new_heading = heading + G0 * np.tan(bank) / v * dt
+        mean_heading = 0.5 * (heading + new_heading)
+        mean_v = v + 0.5 * gs_rate * dt
+        self.x[idx] += mean_v * np.sin(mean_heading) * dt
+        self.y[idx] += mean_v * np.cos(mean_heading) * dt
+        self.alt[idx] = np.where(hold, z_ref, self.alt[idx] + vs * dt)
+        self.heading[idx] = np.mod(new_heading, 2.0 * math.pi)
+        self.gs[idx] = v + gs_rate * dt
+        self.bank[idx] = bank
+        self.fuel[idx] += flow * dt
+        if not self.constant_mass:
+            self.mass[idx] = mass - flow * dt
+
+        self.cross[idx], self.alt_rate[idx], self.gs_rate[idx] = proj.cross, vs, gs_rate
+        self.thrust[idx], self.fuel_flow[idx] = thrust, flow
+        self.config[idx] = perf.configuration(vs)

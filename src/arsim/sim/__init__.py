@@ -1,0 +1,19 @@
+"""The simulation engine: arrival flow, flyable aircraft, ATC events, 1 Hz records."""
+
+from arsim.sim.engine import Event, Simulation, SimulationError, SimulationResult
+from arsim.sim.scenario import Scenario
+from arsim.sim.summary import summarize, trajectories, write_outputs
+from arsim.sim.traffic import ArrivalFlow, arrival_flow
+
+__all__ = [
+    "ArrivalFlow",
+    "Event",
+    "Scenario",
+    "Simulation",
+    "SimulationError",
+    "SimulationResult",
+    "arrival_flow",
+    "summarize",
+    "trajectories",
+    "write_outputs",
+]

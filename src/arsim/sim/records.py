@@ -1,0 +1,117 @@
+"""The 1 Hz records of every airborne aircraft, kept as arrays and turned into a table once.
+
+Each record at time t holds the state at t and, for thrust, fuel flow, bank, rates and
+drag configuration, the values of the step that ended at t; ``fuel_kg`` is the fuel
+burnt from entry to t (Algorithm 3 over the engine's steps).
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+import numpy.typing as npt
+import pandas as pd
+
+from arsim.performance import CONFIG_NAMES
+
+if TYPE_CHECKING:
+    from arsim.airspace import LocalFrame
+    from arsim.flight import Fleet, RouteTable
+
+_FIELDS = (
+    "aircraft",
+    "t_s",
+    "x_m",
+    "y_m",
+    "alt_m",
+    "heading_deg",
+    "gs_mps",
+    "tas_mps",
+    "tas_rate_mps2",
+    "alt_rate_mps",
+    "gamma_deg",
+    "bank_deg",
+    "config",
+    "thrust_n",
+    "fuel_flow_kg_s",
+    "fuel_kg",
+    "mass_kg",
+    "phase",
+    "on_final",
+    "dist_to_threshold_m",
+    "cross_track_m",
+)
+
+
+class RecordBuffer:
+    """Chunks of records (one chunk per record time), concatenated on demand."""
+
+    def __init__(self) -> None:
+        self._chunks: list[dict[str, npt.NDArray[np.generic]]] = []
+
+    def __len__(self) -> int:
+        return sum(len(c["aircraft"]) for c in self._chunks)
+
+    def append(
+        self,
+        t: float,
+        fleet: Fleet,
+        phase: npt.NDArray[np.int8],
+        final_start: npt.NDArray[np.float64],
+        routes: RouteTable,
+    ) -> None:
+        """Record every active aircraft of ``fleet`` at time t (s)."""
+        i = np.flatnonzero(fleet.active)
+        if i.size == 0:
+            return
+        gs, vs = fleet.gs[i], fleet.alt_rate[i]
+        progress = routes.s0[fleet.piece[i]] + fleet.ds[i]
+        route_length = routes.s_end[fleet.last_piece[i]]
+        self._chunks.append(
+            {
+                "aircraft": i.astype(np.int32),
+                "t_s": np.full(i.size, t),
+                "x_m": fleet.x[i].copy(),
+                "y_m": fleet.y[i].copy(),
+                "alt_m": fleet.alt[i].copy(),
+                "heading_deg": np.degrees(fleet.heading[i]),
+                "gs_mps": gs.copy(),
+                "tas_mps": np.hypot(gs, vs),
+                "tas_rate_mps2": fleet.gs_rate[i].copy(),
+                "alt_rate_mps": vs.copy(),
+                "gamma_deg": np.degrees(np.arctan2(vs, gs)),
+                "bank_deg": np.degrees(fleet.bank[i]),
+                "config": fleet.config[i].copy(),
+                "thrust_n": fleet.thrust[i].copy(),
+                "fuel_flow_kg_s": fleet.fuel_flow[i].copy(),
+                "fuel_kg": fleet.fuel[i].copy(),
+                "mass_kg": fleet.mass[i].copy(),
+                "phase": phase[i].copy(),
+                "on_final": progress >= final_start[i],
+                "dist_to_threshold_m": route_length - progress,
+                "cross_track_m": fleet.cross[i].copy(),
+            }
+        )
+
+    def to_frame(
+        self, frame: LocalFrame | None = None, phase_names: dict[int, str] | None = None
+    ) -> pd.DataFrame:
+        """One row per aircraft per record; lat/lon columns when ``frame`` is given."""
+        if not self._chunks:
+            columns = {name: np.empty(0) for name in _FIELDS}
+        else:
+            columns = {name: np.concatenate([c[name] for c in self._chunks]) for name in _FIELDS}
+        df = pd.DataFrame(columns)
+        df["config"] = (
+            pd.Categorical.from_codes(df["config"].astype(np.int8), categories=list(CONFIG_NAMES))
+            if len(df)
+            else pd.Categorical([], categories=list(CONFIG_NAMES))
+        )
+        if phase_names is not None:
+            df["phase"] = df["phase"].map(phase_names).astype("category")
+        if frame is not None:
+            lat, lon = frame.to_geodetic(df["x_m"].to_numpy(), df["y_m"].to_numpy())
+            df.insert(4, "lat", lat)
+            df.insert(5, "lon", lon)
+        return df

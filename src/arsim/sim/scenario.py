@@ -1,0 +1,72 @@
+"""A missed-approach experiment: the flow, which aircraft aborts, and how ATC handles it."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Literal
+
+from arsim.errors import InputRangeError
+
+MissedApproachName = Literal["conventional", "ars", "none"]
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """The paper's experiment on one procedure, validated on construction.
+
+    The flow: ``missed_index`` aircraft land before the one that aborts (aircraft
+    ``missed_index``, counted from 0); exactly ``aircraft_to_gap`` (k) aircraft fly
+    between it and the gap, whose leader is aircraft ``missed_index + k``; ``after_gap``
+    aircraft follow the gap. ``missed_approach="none"`` flies the nominal flow (nobody
+    aborts).
+    """
+
+    procedure: str = "lemg-rwy13"
+    spacing_s: float = 90.0
+    aircraft_to_gap: int = 4
+    missed_approach: MissedApproachName = "conventional"
+    aircraft: str = "A320"
+    bada_dir: Path | None = None
+    dt_s: float = 1.0
+    missed_index: int = 2
+    after_gap: int = 3
+    mass_kg: float | None = None
+    """Initial mass, kg; None: the BADA reference mass."""
+    constant_mass: bool = True
+    """Keep the mass constant, as the paper does."""
+    delta_temp_k: float = 0.0
+    t1_s: float = 240.0
+    """ARS: no reinjection into a gap closer than T1 behind the aborting aircraft, s."""
+
+    def __post_init__(self) -> None:
+        if not (self.spacing_s > 0 and math.isfinite(self.spacing_s)):
+            raise InputRangeError(f"must be positive, got {self.spacing_s:g}", field="--spacing-s")
+        if self.aircraft_to_gap < 0:
+            raise InputRangeError(
+                f"must be 0 or more, got {self.aircraft_to_gap}", field="--aircraft-to-gap"
+            )
+        if not (self.dt_s > 0 and self.dt_s <= 1.0 and math.isfinite(self.dt_s)):
+            raise InputRangeError(f"must be in (0, 1] s, got {self.dt_s:g}", field="--dt-s")
+        if abs(round(1.0 / self.dt_s) * self.dt_s - 1.0) > 1e-9:
+            raise InputRangeError(
+                f"must divide 1 s (records are at 1 Hz), got {self.dt_s:g}", field="--dt-s"
+            )
+        if self.missed_approach not in ("conventional", "ars", "none"):
+            raise InputRangeError(
+                f"must be conventional, ars or none, got {self.missed_approach!r}",
+                field="--missed-approach",
+            )
+        if self.missed_index < 0 or self.after_gap < 1:
+            raise InputRangeError("needs missed_index >= 0 and after_gap >= 1", field="scenario")
+        if not self.t1_s >= 0:
+            raise InputRangeError(f"must be 0 or more, got {self.t1_s:g}", field="--t1-s")
+
+    @property
+    def n_aircraft(self) -> int:
+        return self.missed_index + self.aircraft_to_gap + 1 + self.after_gap
+
+    @property
+    def gap_leader(self) -> int:
+        return self.missed_index + self.aircraft_to_gap

@@ -1,0 +1,57 @@
+"""``arsim simulate`` as a user runs it: the files it writes, and its refusals."""
+
+import json
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from arsim.cli import main
+
+
+def run(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, str]:
+    with pytest.raises(SystemExit) as stop:
+        main(list(argv))
+    out, err = capsys.readouterr()
+    return int(stop.value.code or 0), out, err
+
+
+def test_writes_trajectories_and_summary(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    out = tmp_path / "run"
+    code, stdout, _ = run(capsys, "simulate", "--procedure", "lemg-rwy13", "--spacing-s", "120",
+                          "--aircraft-to-gap", "2", "--missed-approach", "conventional",
+                          "--out", str(out))
+    assert code == 0
+    assert "MAPt to MAPt" in stdout
+    summary = json.loads((out / "summary.json").read_text())
+    for key in ("missed_aircraft", "missed_approach", "mapt_to_mapt_s", "mapt_to_mapt_fuel_kg",
+                "co2_kg", "landed", "separation"):
+        assert key in summary
+    assert {"min_horizontal_nm", "min_vertical_ft", "conflicts"} <= summary["separation"].keys()
+    df = pd.read_parquet(out / "trajectories.parquet")
+    assert df.aircraft.nunique() == summary["n_aircraft"]
+    assert {"lat", "lon", "fuel_kg", "thrust_n", "config", "phase"} <= set(df.columns)
+    assert sorted(p.name for p in out.iterdir()) == ["summary.json", "trajectories.parquet"]
+
+
+@pytest.mark.parametrize(
+    ("args", "expected"),
+    [
+        (["--spacing-s", "0"], "--spacing-s"),
+        (["--spacing-s", "-90"], "--spacing-s"),
+        (["--aircraft-to-gap", "-1"], "--aircraft-to-gap"),
+        (["--dt-s", "0"], "--dt-s"),
+        (["--procedure", "no-such-airport"], "no-such-airport"),
+        (["--missed-approach", "teleport"], "--missed-approach"),
+        (["--mass-kg", "1000"], "--mass-kg"),
+    ],
+)
+def test_impossible_options_get_one_line_and_no_files(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, args: list[str], expected: str
+) -> None:
+    out = tmp_path / "never"
+    code, _, err = run(capsys, "simulate", "--out", str(out), *args)
+    assert code == 2
+    assert err.startswith("error: ") and err.count("\n") == 1
+    assert expected in err
+    assert not out.exists()

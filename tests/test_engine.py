@@ -1,0 +1,145 @@
+"""The engine on Málaga RWY 13: the nominal flow, and the conventional missed approach."""
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from arsim.performance import Bada3Performance
+from arsim.sim import (
+    Scenario,
+    Simulation,
+    SimulationError,
+    SimulationResult,
+    summarize,
+    trajectories,
+)
+from arsim.units import NM
+
+
+@pytest.fixture(scope="module")
+def nominal() -> SimulationResult:
+    return Simulation(Scenario(spacing_s=90.0, missed_approach="none")).run()
+
+
+@pytest.fixture(scope="module")
+def conventional() -> SimulationResult:
+    return Simulation(Scenario(spacing_s=90.0, aircraft_to_gap=4)).run()
+
+
+def test_nominal_flow_lands_fifo_spaced_ts(nominal: SimulationResult) -> None:
+    landed = nominal.landed
+    order = sorted(landed, key=landed.get)
+    assert order == list(range(nominal.scenario.n_aircraft))
+    spacing = np.diff([landed[i] for i in order])
+    expected = np.diff(nominal.flow.entry_times)
+    np.testing.assert_allclose(spacing, expected, atol=2.0)
+
+
+def test_nominal_approach_fuel_lies_between_idle_and_cruise(
+    nominal: SimulationResult, a320: Bada3Performance
+) -> None:
+    df = trajectories(nominal)
+    ev = {(e.name, e.kind): e for e in nominal.events if e.aircraft == 0}
+    t0, f0 = ev["TOLSU", "waypoint"].t_s, ev["TOLSU", "waypoint"].fuel_kg
+    flown = ev["RWY13", "landed"].fuel_kg - f0
+    a = df[(df.aircraft == 0) & (df.t_s > t0)]
+    tas, alt, mass = a.tas_mps.to_numpy(), a.alt_m.to_numpy(), a.mass_kg.to_numpy()
+    idle = a320.minimum_fuel_flow(alt).sum()  # 1 s records
+    cruise = a320.fuel_flow(tas, alt, 0.0, a320.thrust(tas, 0.0, 0.0, alt, 0.0, mass)).sum()
+    assert idle < flown < cruise
+
+
+def test_conventional_missed_approach_flies_the_chart_and_lands(
+    conventional: SimulationResult,
+) -> None:
+    res = conventional
+    i = res.scenario.missed_index
+    df = trajectories(res)
+    a = df[(df.aircraft == i) & (df.t_s > res.missed_at[0])]
+    procedure = res.procedure
+    for name in ("XILVI", "TOLSU"):
+        wp = procedure.waypoints[name]
+        assert np.min(np.hypot(a.x_m - wp.x, a.y_m - wp.y)) < 1.0 * NM, name
+    assert i in res.landed
+    passed = [
+        e.name
+        for e in res.events
+        if e.aircraft == i and e.t_s > res.missed_at[0] and e.kind == "waypoint"
+    ]
+    assert passed[:2] == ["MA20NM", "XILVI"] and passed[-2:] == ["MAPT", "RWY13"]
+    summary = summarize(res, df)
+    # About 250 km at 220-240 kt: tens of minutes and over a tonne for an A320-class jet.
+    assert 30 * 60 < summary["mapt_to_mapt_s"] < 50 * 60
+    assert 1000 < summary["mapt_to_mapt_fuel_kg"] < 2500
+    assert summary["co2_kg"] == pytest.approx(3.16 * summary["mapt_to_mapt_fuel_kg"])
+    assert summary["all_landed"]
+    assert summary["separation"]["conflicts"] == []
+
+
+def test_records_are_1_hz_with_the_documented_columns(conventional: SimulationResult) -> None:
+    df = trajectories(conventional)
+    for column in (
+        "aircraft",
+        "t_s",
+        "x_m",
+        "y_m",
+        "lat",
+        "lon",
+        "alt_m",
+        "heading_deg",
+        "tas_mps",
+        "tas_rate_mps2",
+        "alt_rate_mps",
+        "gamma_deg",
+        "bank_deg",
+        "config",
+        "thrust_n",
+        "fuel_flow_kg_s",
+        "fuel_kg",
+        "phase",
+    ):
+        assert column in df.columns
+    one = df[df.aircraft == 0]
+    np.testing.assert_allclose(np.diff(one.t_s), 1.0)
+    assert set(df.phase.astype(str)) == {"approach", "missed_approach"}
+    assert df.fuel_kg.groupby(df.aircraft).apply(lambda s: s.is_monotonic_increasing).all()
+    assert df.bank_deg.abs().max() <= 30.0 + 1e-9
+
+
+def test_smaller_step_gives_the_same_answer(conventional: SimulationResult) -> None:
+    fine = Simulation(Scenario(spacing_s=90.0, aircraft_to_gap=4, dt_s=0.5)).run()
+    coarse = summarize(conventional)
+    half = summarize(fine)
+    assert half["mapt_to_mapt_s"] == pytest.approx(coarse["mapt_to_mapt_s"], rel=0.005)
+    assert half["mapt_to_mapt_fuel_kg"] == pytest.approx(coarse["mapt_to_mapt_fuel_kg"], rel=0.01)
+    assert len(trajectories(fine)) == pytest.approx(len(trajectories(conventional)), rel=0.01)
+
+
+def test_runs_are_deterministic_and_independent(conventional: SimulationResult) -> None:
+    other = Simulation(Scenario(spacing_s=60.0, missed_approach="none"))
+    again = Simulation(Scenario(spacing_s=90.0, aircraft_to_gap=4)).run()
+    other.run()
+    pd.testing.assert_frame_equal(trajectories(again), trajectories(conventional))
+
+
+def test_variable_mass_burns_off(a320: Bada3Performance) -> None:
+    res = Simulation(
+        Scenario(
+            missed_approach="none",
+            constant_mass=False,
+            after_gap=1,
+            aircraft_to_gap=0,
+            missed_index=0,
+        )
+    ).run()
+    df = trajectories(res)
+    last = df[df.aircraft == 0].iloc[-1]
+    assert last.mass_kg == pytest.approx(a320.reference_mass - last.fuel_kg, rel=1e-6)
+
+
+def test_non_physical_state_is_an_error_naming_the_aircraft() -> None:
+    sim = Simulation(Scenario(missed_approach="none"))
+    sim._spawn(0)
+    sim.fleet.x[0] = np.nan
+    with pytest.raises(SimulationError, match="aircraft 0"):
+        sim._check_finite(12.0)

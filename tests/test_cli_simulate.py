@@ -16,16 +16,36 @@ def run(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, str]:
     return int(stop.value.code or 0), out, err
 
 
-def test_writes_trajectories_and_summary(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+def test_writes_trajectories_and_summary(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
     out = tmp_path / "run"
-    code, stdout, _ = run(capsys, "simulate", "--procedure", "lemg-rwy13", "--spacing-s", "120",
-                          "--aircraft-to-gap", "2", "--missed-approach", "conventional",
-                          "--out", str(out))
+    code, stdout, _ = run(
+        capsys,
+        "simulate",
+        "--procedure",
+        "lemg-rwy13",
+        "--spacing-s",
+        "120",
+        "--aircraft-to-gap",
+        "2",
+        "--missed-approach",
+        "conventional",
+        "--out",
+        str(out),
+    )
     assert code == 0
     assert "MAPt to MAPt" in stdout
     summary = json.loads((out / "summary.json").read_text())
-    for key in ("missed_aircraft", "missed_approach", "mapt_to_mapt_s", "mapt_to_mapt_fuel_kg",
-                "co2_kg", "landed", "separation"):
+    for key in (
+        "missed_aircraft",
+        "missed_approach",
+        "mapt_to_mapt_s",
+        "mapt_to_mapt_fuel_kg",
+        "co2_kg",
+        "landed",
+        "separation",
+    ):
         assert key in summary
     assert {"min_horizontal_nm", "min_vertical_ft", "conflicts"} <= summary["separation"].keys()
     df = pd.read_parquet(out / "trajectories.parquet")

@@ -270,3 +270,17 @@ def test_random_sequences_reach_their_waypoints(wps: list[Waypoint], frac: float
     dt = ref.duration / 2000
     assert np.all(np.abs(np.diff(v)) <= 0.7 * dt * (1 + 1e-9) + 1e-12)
     assert np.all(v >= 60.0 * (1 - 1e-12)) and np.all(v <= 130.0 * (1 + 1e-12))
+
+
+def test_a_waypoint_with_a_course_is_reached_on_that_heading() -> None:
+    wps = [
+        Waypoint("A", 0.0, 0.0, 1000.0, 100.0),
+        Waypoint("B", 8000.0, 3000.0, 1000.0, 100.0, course=math.radians(180.0)),
+        Waypoint("C", 8000.0, -9000.0, 800.0, 100.0),
+    ]
+    ref = ReferenceTrajectory(wps)
+    at_b = ref.state_at(ref.eta("B"))
+    assert math.hypot(at_b.x - 8000.0, at_b.y - 3000.0) < 1e-6
+    assert at_b.heading == pytest.approx(math.pi, abs=1e-9)
+    # Then straight on to C, due south of B: the last leg has no turn.
+    assert ref.legs[-1].segments[0] == pytest.approx(0.0, abs=1e-9)

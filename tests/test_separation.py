@@ -26,6 +26,7 @@ from arsim.errors import InputRangeError
 from arsim.units import FT, NM
 
 TBS = SeparationMinima(time_s=90.0, time_tolerance_s=10.0)
+TBS_FOLLOWER = SeparationMinima(time_s=90.0, time_tolerance_s=10.0, spacing="follower")
 
 
 def two_aircraft(h_nm: float, v_ft: float, times: tuple[float, ...] = (0.0,)) -> pd.DataFrame:
@@ -209,7 +210,7 @@ def test_follower_is_the_aircraft_farther_from_threshold() -> None:
     # leader slower: spacing uses the follower's 70 m/s, not the leader's
     records.loc[records["aircraft"] == "LEAD", "gs_mps"] = 35.0
     assert check_separation(records, TBS).min_time_spacing_s == pytest.approx(60.0)
-    mean = SeparationMinima(time_s=90.0, spacing_speed="mean")
+    mean = SeparationMinima(time_s=90.0, spacing="mean")
     assert check_separation(records, mean).min_time_spacing_s == pytest.approx(60.0 * 70 / 52.5)
 
 
@@ -223,6 +224,188 @@ def test_rule_change_splits_episodes() -> None:
     b = in_trail(20.0, speed_mps=70.0, t_s=1.0)
     report = check_separation(pd.concat([a, b]), TBS)
     assert report.conflicts["rule"].tolist() == ["distance", "time"]
+
+
+# --- history spacing: the time between passing the same point -------------------------
+
+
+def decelerating_distance(t: np.ndarray, d0: float = 10 * NM) -> np.ndarray:
+    """Distance to threshold (m) of an aircraft entering final at d0 at t = 0.
+
+    82 m/s for 60 s, then a constant deceleration to 72 m/s over 60 s, then 72 m/s (the
+    Málaga reference decelerates from 82.31 to 72.02 m/s just after the FAP).
+    """
+    t = np.clip(t, 0.0, None)
+    a = 10.0 / 60.0
+    t1 = np.clip(t - 60.0, 0.0, 60.0)
+    flown = 82.0 * np.minimum(t, 60.0) + 82.0 * t1 - 0.5 * a * t1**2
+    return d0 - flown - 72.0 * np.clip(t - 120.0, 0.0, None)
+
+
+def decelerating_speed(t: np.ndarray) -> np.ndarray:
+    """Speed (m/s) of :func:`decelerating_distance`."""
+    return 82.0 - 10.0 / 60.0 * np.clip(t - 60.0, 0.0, 60.0)
+
+
+def decelerating_pair(behind_s: float, ghost_behind_s: float | None = None) -> pd.DataFrame:
+    """LEAD enters final at t = 0, FOLLOW behind_s later on the same profile; 1 Hz records
+    from FOLLOW's entry until LEAD reaches the threshold. A ghost may fly it too."""
+    t_land = float(np.interp(0.0, -decelerating_distance(np.arange(600.0)), np.arange(600.0)))
+    t = np.arange(math.ceil(behind_s), math.floor(t_land) + 1, dtype=float)
+    flights = [("LEAD", 0.0, False), ("FOLLOW", behind_s, False)]
+    if ghost_behind_s is not None:
+        flights.append(("GHOST", ghost_behind_s, True))
+    frames = []
+    for name, delay, ghost in flights:
+        # each aircraft's own records begin when it enters final (the leader's history)
+        own = np.arange(math.ceil(delay), t[-1] + 1)
+        d = decelerating_distance(own - delay)
+        frames.append(
+            pd.DataFrame(
+                {
+                    "aircraft": name,
+                    "t_s": own,
+                    "x_m": d,
+                    "y_m": 0.0,
+                    "alt_m": d * 0.0524,
+                    "on_final": True,
+                    "dist_to_threshold_m": d,
+                    "gs_mps": decelerating_speed(own - delay),
+                    "ghost": ghost,
+                }
+            )
+        )
+    return pd.concat(frames, ignore_index=True)
+
+
+def spacing_per_record(records: pd.DataFrame, minima: SeparationMinima) -> list[float]:
+    """The smallest time spacing at each record time, fed to a monitor record by record."""
+    monitor = SeparationMonitor(minima)
+    out = []
+    for _, rec in records.groupby("t_s"):
+        monitor._min_spacing = math.inf  # the per-record minimum, not the running one
+        monitor.update(
+            rec["t_s"], rec["aircraft"], rec["x_m"], rec["y_m"], rec["alt_m"],
+            on_final=rec["on_final"], dist_to_threshold_m=rec["dist_to_threshold_m"],
+            speed_mps=rec["gs_mps"], ghost=rec["ghost"],
+        )  # fmt: skip
+        out.append(monitor.report().min_time_spacing_s)
+    return out
+
+
+def test_history_spacing_of_a_decelerating_flow_is_ts() -> None:
+    records = decelerating_pair(180.0)
+    ts180 = SeparationMinima(time_s=180.0)
+    spacings = np.array(spacing_per_record(records, ts180))
+    joint = spacings[np.isfinite(spacings)]
+    assert joint.size > 50  # the pair is in trail on final for over a minute
+    np.testing.assert_allclose(joint, 180.0, atol=0.5)
+    report = check_separation(records, ts180)
+    assert report.conflicts.empty
+    assert report.min_time_spacing_s == pytest.approx(180.0, abs=0.5)
+    # the spec's formula reads the same flow as squeezed below Ts - tolerance
+    spec = SeparationMinima(time_s=180.0, spacing="follower")
+    old = check_separation(records, spec)
+    assert old.min_time_spacing_s < 165.0  # 161.7 s
+    assert old.conflicts["rule"].tolist() == ["time"]
+    follower = np.array(spacing_per_record(records, spec))
+    assert (follower[np.isfinite(follower)] < joint - 5.0).all()
+
+
+def test_history_spacing_record_by_record_equals_all_at_once() -> None:
+    records = decelerating_pair(60.0, ghost_behind_s=100.0)
+    minima = SeparationMinima(time_s=90.0)
+    monitor = SeparationMonitor(minima)
+    for _, rec in records.groupby("t_s"):
+        monitor.update(
+            rec["t_s"], rec["aircraft"], rec["x_m"], rec["y_m"], rec["alt_m"],
+            on_final=rec["on_final"], dist_to_threshold_m=rec["dist_to_threshold_m"],
+            speed_mps=rec["gs_mps"], ghost=rec["ghost"],
+        )  # fmt: skip
+    assert monitor.report().to_dict() == check_separation(records, minima).to_dict()
+
+
+def test_history_spacing_flags_a_true_squeeze() -> None:
+    report = check_separation(decelerating_pair(60.0), SeparationMinima(time_s=90.0))
+    (row,) = report.conflicts.itertuples()
+    assert (row.aircraft_a, row.aircraft_b, row.rule) == ("FOLLOW", "LEAD", "time")
+    assert row.min_time_spacing_s == pytest.approx(60.0, abs=0.5)
+
+
+def test_ghost_on_final_is_not_a_leader() -> None:
+    # a ghost 100 s behind LEAD and 80 s ahead of FOLLOW: squeezes both pairs if counted
+    records = decelerating_pair(180.0, ghost_behind_s=100.0)
+    report = check_separation(records, SeparationMinima(time_s=180.0))
+    assert report.conflicts.empty
+    assert report.min_time_spacing_s == pytest.approx(180.0, abs=0.5)
+    real = records.assign(ghost=False)
+    assert len(check_separation(real, SeparationMinima(time_s=180.0)).conflicts) == 2
+
+
+def test_history_falls_back_when_the_leader_joined_final_ahead() -> None:
+    # LEAD flew a first approach (on final from 10 NM down to 2 NM at 70 m/s), went around
+    # (off final), and is reinjected at 4 NM at t = 0, 60 m/s; FOLLOW is 2000 m behind at
+    # 70 m/s. Until FOLLOW reaches 4 NM the leader's stint does not reach back: the spec's
+    # gap / v_follower; after, the time since LEAD was at FOLLOW's distance. The first
+    # approach is another stint and is never used.
+    first = np.arange(-600.0, -400.0)
+    d_first = 2 * NM + 70.0 * (-400.0 - first)
+    t = np.arange(0.0, 61.0)
+    d_lead, d_follow = 4 * NM - 60.0 * t, 4 * NM + 2000.0 - 70.0 * t
+    records = pd.DataFrame(
+        {
+            "aircraft": ["LEAD"] * (first.size + 1 + t.size) + ["FOLLOW"] * t.size,
+            "t_s": np.concatenate((first, [-200.0], t, t)),
+            "dist_to_threshold_m": np.concatenate((d_first, [5 * NM], d_lead, d_follow)),
+            "on_final": [True] * first.size + [False] + [True] * (2 * t.size),
+            "gs_mps": [70.0] * (first.size + 1) + [60.0] * t.size + [70.0] * t.size,
+        }
+    )
+    records = records.assign(x_m=records["dist_to_threshold_m"] + 5 * NM, y_m=0.0, alt_m=0.0)
+    records["ghost"] = False
+    spacings = np.array(spacing_per_record(records, TBS))[-t.size :]
+    reached = d_follow <= 4 * NM
+    gap = (d_follow - d_lead) / 70.0
+    np.testing.assert_allclose(spacings[~reached], gap[~reached])
+    tau = (4 * NM - d_follow) / 60.0  # when LEAD was where FOLLOW is
+    np.testing.assert_allclose(spacings[reached], (t - tau)[reached])
+    assert reached.any() and (~reached).any()
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    st.lists(st.floats(50.0, 150.0), min_size=70, max_size=150),
+    st.floats(1.0, 60.0),
+)
+def test_history_spacing_of_a_time_shifted_copy_is_the_shift(
+    speeds: list[float], shift_s: float
+) -> None:
+    # LEAD flies any speed profile (constant over each second, so the distance is linear
+    # between records); FOLLOW the same distance profile shift_s later.
+    n = len(speeds)
+    knots = np.arange(n + 1, dtype=float)
+    flown = np.concatenate(([0.0], np.cumsum(speeds)))
+    t = np.arange(0.0, n + 1)
+    t_follow = t[t >= shift_s]
+    d_lead = 20 * NM - np.interp(t, knots, flown)
+    d_follow = 20 * NM - np.interp(t_follow - shift_s, knots, flown)
+    records = pd.DataFrame(
+        {
+            "aircraft": ["LEAD"] * t.size + ["FOLLOW"] * t_follow.size,
+            "t_s": np.concatenate((t, t_follow)),
+            "dist_to_threshold_m": np.concatenate((d_lead, d_follow)),
+            "on_final": True,
+            "gs_mps": 100.0,
+        }
+    )
+    records = records.assign(x_m=records["dist_to_threshold_m"], y_m=0.0, alt_m=0.0)
+    # every joint record is a conflict just above the shift, none just below it
+    above = check_separation(records, SeparationMinima(time_s=shift_s + 1e-6, time_tolerance_s=0))
+    (episode,) = above.conflicts.itertuples()
+    assert episode.n_records == t_follow.size
+    below = check_separation(records, SeparationMinima(time_s=shift_s - 1e-6, time_tolerance_s=0))
+    assert below.conflicts.empty
+    assert below.min_time_spacing_s == pytest.approx(shift_s, abs=1e-6)
 
 
 # --- exclusion, edge cases, validation -------------------------------------------------
@@ -357,6 +540,9 @@ def brute_force(records: pd.DataFrame, minima: SeparationMinima) -> tuple[set[tu
                 lead, follow = sorted([a, b], key=lambda r: r["dist_to_threshold_m"])
                 gap = follow["dist_to_threshold_m"] - lead["dist_to_threshold_m"]
                 spacing = gap / follow["gs_mps"]
+                if minima.spacing == "history":
+                    d_f = follow["dist_to_threshold_m"]
+                    spacing = history_spacing(records, lead["aircraft"], t, d_f, spacing)
                 mins["s"] = min(mins["s"], spacing)
                 if spacing < minima.time_s - minima.time_tolerance_s:
                     samples.add((a["aircraft"], b["aircraft"], t, "time"))
@@ -368,6 +554,26 @@ def brute_force(records: pd.DataFrame, minima: SeparationMinima) -> tuple[set[tu
             if h < h_min and v < v_min:
                 samples.add((a["aircraft"], b["aircraft"], t, "distance"))
     return samples, mins
+
+
+def history_spacing(
+    records: pd.DataFrame, leader: object, t: float, d_f: float, fallback: float
+) -> float:
+    """The history spacing by hand: walk back the leader's stint on final, interpolate."""
+    own = records[(records["aircraft"] == leader) & (records["t_s"] <= t)].sort_values("t_s")
+    final = own["on_final"].to_numpy(dtype=bool)
+    start = len(own)
+    while start > 0 and final[start - 1]:
+        start -= 1
+    d = own["dist_to_threshold_m"].to_numpy()[start:]
+    ts = own["t_s"].to_numpy()[start:]
+    if d[0] < d_f:
+        return fallback
+    j = int(np.flatnonzero(d <= d_f)[0])  # the first record at or inside d_f
+    if j == 0:
+        return t - ts[0]
+    i = int(np.argmin(d[:j]))  # the first record at the closest distance before it
+    return t - (ts[i] + (ts[j] - ts[i]) * (d[i] - d_f) / (d[i] - d[j]))
 
 
 @st.composite
@@ -402,7 +608,7 @@ def approx_min(got: float, want: float) -> bool:
 
 
 @settings(max_examples=60, deadline=None)
-@given(traffic(), st.sampled_from([SeparationMinima(), TBS]))
+@given(traffic(), st.sampled_from([SeparationMinima(), TBS, TBS_FOLLOWER]))
 def test_matches_brute_force(records: pd.DataFrame, minima: SeparationMinima) -> None:
     report = check_separation(records, minima)
     want, mins = brute_force(records, minima)

@@ -16,7 +16,9 @@ class Waypoint:
 
     x, y, z in m (east, north, altitude MSL); speed in m/s (horizontal, > 0);
     lat/lon in degrees (WGS-84) when the waypoint belongs to a procedure tied to the
-    Earth, NaN otherwise.
+    Earth, NaN otherwise; course (rad, clockwise from north) the heading the aircraft
+    must have when it reaches the waypoint (an ARS reinjection point joins the approach
+    on its course), NaN when free.
     """
 
     name: str
@@ -26,3 +28,4 @@ class Waypoint:
     speed: float
     lat: float = math.nan
     lon: float = math.nan
+    course: float = math.nan

@@ -10,10 +10,17 @@ Two rules, as in the paper's "Aircraft Reinjection System" section:
   (1000 ft); a distance exactly at the minimum is separated.
 - time (the paper's Time-Based Separation, for pairs in trail on the final approach):
   when both aircraft are ``on_final`` and ``SeparationMinima.time_s`` (the flow's Ts) is
-  given, the pair is judged only by its time spacing
-  ``(d_follower - d_leader) / v_follower`` (s), d the along-track distance to the
-  threshold, the follower being the aircraft farther from it; a conflict when the
-  spacing is below ``time_s - time_tolerance_s``.
+  given, the pair is judged only by its time spacing, the follower being the aircraft
+  farther from the threshold; a conflict when the spacing is below
+  ``time_s - time_tolerance_s``. The spacing is, by default (``spacing="history"``), the
+  paper's meaning of Time-Based Separation: the time between the two aircraft passing
+  the same point, ``t - tau`` with ``tau`` the time at which the leader was at the
+  follower's current distance to threshold, interpolated in the leader's own records on
+  final. The spec's instantaneous formula ``(d_follower - d_leader) / v_follower`` (s),
+  d the along-track distance to the threshold, reads a flow decelerating on final as
+  squeezed (at Málaga, 82 to 72 m/s after the FAP: 159 s for a true Ts = 180 s); it is
+  kept as ``spacing="follower"``, and is the fallback when the leader's history does not
+  reach back to the follower (see :class:`SeparationMinima`).
 
 Conflicts are reported per episode: consecutive records at which the same pair is in
 conflict under the same rule make one row. Records are grouped by exact equality of
@@ -83,17 +90,29 @@ class SeparationMinima:
     ``horizontal_nm`` (NM) and ``vertical_ft`` (ft) are the distance minima; ``time_s``
     (s) the flow's spacing Ts for pairs in trail on final, ``None`` to judge those pairs
     by distance too; ``time_tolerance_s`` (s) how far below Ts a spacing may fall before
-    it is a conflict. ``spacing_speed`` is the speed that turns the along-track gap into
-    time: ``"follower"`` (the spec, the follower's current speed) or ``"mean"`` (the mean
-    of both aircraft's speeds, closer to the follower's true time to the leader's point
-    when the follower is still decelerating to the final approach speed).
+    it is a conflict. ``spacing`` is how a pair in trail is turned into a time:
+
+    - ``"history"`` (default, the paper's Time-Based Separation): ``t - tau``, ``tau`` the
+      time at which the leader was at the follower's current distance to threshold,
+      interpolated linearly in the leader's records of its current stint on final (its
+      run of consecutive records on final; a record off final ends a stint, a missing
+      record does not). The leader's time at a distance is the FIRST time it was at or
+      inside it (a running minimum of its distance), so a distance that wobbles back by
+      noise does not move it. Fallback: when the leader's stint starts closer to the
+      threshold than the follower now is (a leader that joined the final ahead of the
+      follower's position, e.g. a reinjected aircraft, or records that begin mid-final),
+      that pair-record uses the ``"follower"`` formula.
+    - ``"follower"`` (the spec): ``(d_follower - d_leader) / v_follower``, the gap at the
+      follower's current speed; it underestimates the spacing when the flow decelerates
+      on final.
+    - ``"mean"``: the same gap at the mean of both aircraft's current speeds.
     """
 
     horizontal_nm: float = 3.0
     vertical_ft: float = 1000.0
     time_s: float | None = None
     time_tolerance_s: float = DEFAULT_TIME_TOLERANCE_S
-    spacing_speed: Literal["follower", "mean"] = "follower"
+    spacing: Literal["history", "follower", "mean"] = "history"
 
     def __post_init__(self) -> None:
         for name in ("horizontal_nm", "vertical_ft"):
@@ -109,9 +128,9 @@ class SeparationMinima:
             raise InputRangeError(
                 f"must be below time_s ({self.time_s}), got {tol}", field="time_tolerance_s"
             )
-        if self.spacing_speed not in ("follower", "mean"):
+        if self.spacing not in ("history", "follower", "mean"):
             raise InputRangeError(
-                f"must be 'follower' or 'mean', got {self.spacing_speed!r}", field="spacing_speed"
+                f"must be 'history', 'follower' or 'mean', got {self.spacing!r}", field="spacing"
             )
 
     def to_dict(self) -> dict[str, Any]:
@@ -121,7 +140,7 @@ class SeparationMinima:
             "vertical_ft": float(self.vertical_ft),
             "time_s": None if self.time_s is None else float(self.time_s),
             "time_tolerance_s": float(self.time_tolerance_s),
-            "spacing_speed": self.spacing_speed,
+            "spacing": self.spacing,
         }
 
 
@@ -359,12 +378,147 @@ def pairwise_distances(
 
 
 @dataclass(eq=False)
+class _FinalHistory:
+    """Every aircraft's records on final, kept across monitor updates for ``"history"``.
+
+    A stint is a run of consecutive records of one aircraft on final. Of its records only
+    those that set a new minimum of the distance to threshold are kept: they are strictly
+    decreasing in distance (increasing in time), so "when was the leader at distance d"
+    is one interpolation. Samples sit in flat arrays sorted by (stint, time), so all
+    pair-records of an update are resolved with one ``np.interp`` over all stints (each
+    stint mapped to its own disjoint interval of the interpolation axis); the stints
+    that have ended are dropped after each update, so the arrays hold only open stints.
+    """
+
+    ids: npt.NDArray[Any] = field(default_factory=lambda: np.array([]))
+    open_stint: IntArray = field(default_factory=lambda: np.zeros(0, dtype=np.intp))
+    run_min: FloatArray = field(default_factory=lambda: np.zeros(0))
+    n_stints: int = 0
+    stint: IntArray = field(default_factory=lambda: np.zeros(0, dtype=np.intp))
+    t: FloatArray = field(default_factory=lambda: np.zeros(0))
+    d: FloatArray = field(default_factory=lambda: np.zeros(0))
+    closed: bool = False
+    _axis: tuple[IntArray, FloatArray, float, float] | None = None
+
+    def _know(self, ids: npt.NDArray[Any]) -> IntArray:
+        """Codes of ``ids`` in :attr:`ids`, registering the aircraft not seen before."""
+        seen = np.unique(ids)
+        try:
+            merged = seen if self.ids.size == 0 else np.union1d(self.ids, seen)
+        except TypeError as error:
+            raise ValueError(
+                "aircraft ids must be mutually orderable (all int or all str)"
+            ) from error
+        if merged.size != self.ids.size:
+            open_stint = np.full(merged.size, -1, dtype=np.intp)
+            run_min = np.full(merged.size, np.inf)
+            if self.ids.size:
+                at = np.searchsorted(merged, self.ids)
+                open_stint[at], run_min[at] = self.open_stint, self.run_min
+            self.ids, self.open_stint, self.run_min = merged, open_stint, run_min
+        codes: IntArray = np.searchsorted(self.ids, ids)
+        return codes
+
+    def record(
+        self, ids: npt.NDArray[Any], t: FloatArray, final: BoolArray, dist: FloatArray
+    ) -> IntArray:
+        """Add one update's records (later than all before); the stint of each row (-1 off)."""
+        code = self._know(ids)
+        order = np.lexsort((t, code))
+        g, f, tt, dd = code[order], final[order], t[order], dist[order]
+        first = np.ones(g.size, dtype=bool)
+        first[1:] = g[1:] != g[:-1]
+        last = np.ones(g.size, dtype=bool)
+        last[:-1] = first[1:]
+        was_open = self.open_stint[g] >= 0
+        prev_final = np.where(first, was_open, np.roll(f, 1))
+        new = f & ~prev_final  # a stint starts here
+        cont = f & first & was_open  # a stint open at the previous update goes on
+        fi = np.flatnonzero(f)
+        starts = (new | cont)[fi]  # over rows on final, the first row of each segment
+        seg = np.cumsum(starts) - 1
+        heads = fi[starts]
+        seg_stint = np.where(new[heads], self.n_stints + np.cumsum(new)[heads] - 1, -1)
+        seg_stint = np.where(cont[heads], self.open_stint[g[heads]], seg_stint)
+        init = np.where(cont[heads], self.run_min[g[heads]], np.inf)
+        stint_f, d_f, t_f = seg_stint[seg], dd[fi], tt[fi]
+        # Running minimum of the distance within each segment, exact: on integer ranks,
+        # each segment shifted below the previous ones so the accumulation restarts.
+        levels, rank = np.unique(d_f, return_inverse=True)
+        shift = seg * levels.size
+        run_min = (
+            levels[np.minimum.accumulate(rank.reshape(-1) - shift) + shift] if fi.size else d_f
+        )
+        run_min = np.minimum(run_min, init[seg])
+        before = np.empty_like(run_min)
+        before[1:] = run_min[:-1]
+        before[starts] = init
+        keep = d_f < before  # a new minimum: the first time the aircraft is this close
+        stint_row = np.full(g.size, -1, dtype=np.intp)
+        stint_row[fi] = stint_f
+        min_row = np.full(g.size, np.inf)
+        min_row[fi] = run_min
+        old = self.open_stint[g[last]]
+        now = stint_row[last]
+        n_new = int(new.sum())
+        ended = ((old >= 0) & (old != now)).any() or int((now >= self.n_stints).sum()) < n_new
+        self.closed = self.closed or bool(ended)
+        self.open_stint[g[last]], self.run_min[g[last]] = now, min_row[last]
+        self.n_stints += n_new
+        if keep.any():
+            s_new, t_new, d_new = stint_f[keep], t_f[keep], d_f[keep]
+            by = np.lexsort((t_new, s_new))
+            s_new, t_new, d_new = s_new[by], t_new[by], d_new[by]
+            at = np.searchsorted(self.stint, s_new, side="right")
+            self.stint = np.insert(self.stint, at, s_new)
+            self.t = np.insert(self.t, at, t_new)
+            self.d = np.insert(self.d, at, d_new)
+            self._axis = None
+        out = np.empty(g.size, dtype=np.intp)
+        out[order] = stint_row
+        return out
+
+    def time_at(self, stint: IntArray, dist: FloatArray) -> FloatArray:
+        """Time (s) at which ``stint`` was first at ``dist`` (m); NaN before its start.
+
+        Every ``stint`` must be open at some row of the last :meth:`record` and ``dist``
+        not below that stint's distance at such a row (the follower is behind its leader).
+        """
+        if dist.size == 0:
+            return np.zeros(0)
+        if self._axis is None:
+            head = np.ones(self.stint.size, dtype=bool)
+            head[1:] = self.stint[1:] != self.stint[:-1]
+            d_max, d_min = float(self.d.max()), float(self.d.min())
+            span = d_max - d_min + 1.0  # each stint gets [k span, k span + span - 1]
+            block = np.cumsum(head) - 1
+            self._axis = (np.flatnonzero(head), block * span + (d_max - self.d), span, d_max)
+        heads, axis, span, d_max = self._axis
+        k = np.searchsorted(self.stint[heads], stint)
+        covered = dist <= self.d[heads[k]]
+        tau = np.full(dist.size, np.nan)
+        tau[covered] = np.interp(k[covered] * span + (d_max - dist[covered]), axis, self.t)
+        return tau
+
+    def prune(self) -> None:
+        """Drop the samples of stints no longer open (they can lead no one any more)."""
+        if not self.closed:
+            return
+        keep = np.isin(self.stint, self.open_stint[self.open_stint >= 0])
+        self.stint, self.t, self.d = self.stint[keep], self.t[keep], self.d[keep]
+        self.closed, self._axis = False, None
+
+
+@dataclass(eq=False)
 class SeparationMonitor:
     """Separation judged record by record during a run; :meth:`report` at any time.
 
     Each :meth:`update` takes one or more records (all later than those already given);
     episodes merge across updates. ``exclude`` lists aircraft ids never judged (e.g. the
-    ARS ghost, which is virtual and cannot be in conflict).
+    ARS ghost, which is virtual and cannot be in conflict). With the ``"history"`` spacing
+    the monitor keeps each aircraft's records of its current stint on final (only those
+    that bring it closer to the threshold) across updates, so judging record by record
+    gives the same spacings as judging all records at once.
     """
 
     minima: SeparationMinima = field(default_factory=SeparationMinima)
@@ -379,6 +533,7 @@ class SeparationMonitor:
     _samples: list[dict[str, npt.NDArray[Any]]] = field(
         default_factory=list, init=False, repr=False
     )
+    _history: _FinalHistory = field(default_factory=_FinalHistory, init=False, repr=False)
 
     def __post_init__(self) -> None:
         self._exclude = np.asarray(list(self.exclude))
@@ -420,6 +575,9 @@ class SeparationMonitor:
         v_min = m.vertical_ft * FT - ROUNDING_M
         t_limit = (m.time_s - m.time_tolerance_s) if m.time_s is not None else -math.inf
         counts = recs.counts
+        stint_of = None
+        if recs.final is not None and recs.dist is not None and m.spacing == "history":
+            stint_of = self._history.record(recs.ids, recs.t, recs.final, recs.dist)
         pairs_per_group = counts * (counts - 1) // 2
         for lo, hi in _chunks(pairs_per_group):
             i, j, group = _pair_indices(counts, lo, hi, recs.starts)
@@ -437,9 +595,15 @@ class SeparationMonitor:
                 # the spacing is then 0 whatever the speed).
                 follower = np.where(di >= dj, ti, tj)
                 v = recs.speed[follower]
-                if m.spacing_speed == "mean":
+                if m.spacing == "mean":
                     v = 0.5 * (recs.speed[ti] + recs.speed[tj])
-                spacing[timed] = np.abs(di - dj) / v
+                gap_s = np.abs(di - dj) / v
+                if stint_of is not None:
+                    leader = np.where(di >= dj, tj, ti)
+                    tau = self._history.time_at(stint_of[leader], recs.dist[follower])
+                    # the fallback where the leader's stint does not reach back: the gap
+                    gap_s = np.where(np.isnan(tau), gap_s, recs.t[follower] - tau)
+                spacing[timed] = gap_s
                 if timed.any():
                     self._min_spacing = min(self._min_spacing, float(spacing[timed].min()))
                 by_distance = ~timed
@@ -467,6 +631,7 @@ class SeparationMonitor:
                         "spacing": spacing[k],
                     }
                 )
+        self._history.prune()
         self._n_records += counts.size
         self._last_t = float(recs.t[-1])
 

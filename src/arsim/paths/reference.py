@@ -5,6 +5,8 @@ Frame: x east, y north, alt above MSL (m); heading in radians clockwise from nor
 Horizontal path: leg by leg, from the current pose, the shortest path to the next
 waypoint with free final heading (:func:`arsim.paths.dubins.path_to_point`: a turn, then
 a straight to the waypoint); the next leg starts at the waypoint with the arrival heading.
+A waypoint with a finite ``course`` is reached on that heading: its leg is the shortest
+Dubins path between poses (:func:`arsim.paths.dubins.shortest_path`) instead.
 The turn radius of a leg is ``turn_radius(v, bank)`` with v the faster of the leg's
 waypoint speed and the speed the leg starts at (the turn comes before the speed change).
 
@@ -34,7 +36,13 @@ import numpy as np
 import numpy.typing as npt
 
 from arsim.errors import InputRangeError
-from arsim.paths.dubins import NOMINAL_BANK, DubinsPath, path_to_point, turn_radius
+from arsim.paths.dubins import (
+    NOMINAL_BANK,
+    DubinsPath,
+    path_to_point,
+    shortest_path,
+    turn_radius,
+)
 from arsim.paths.segments import FloatArray, Pose, SegmentTable, advance, locate
 
 if TYPE_CHECKING:
@@ -185,7 +193,11 @@ class ReferenceTrajectory:
         v_turn = v_start
         for wp in targets:
             radius = float(turn_radius(max(v_turn, wp.speed), bank))
-            leg = path_to_point(pose, (wp.x, wp.y), radius, transit_only=transit_only)
+            course = getattr(wp, "course", math.nan)
+            if math.isfinite(course):
+                leg = shortest_path(pose, (wp.x, wp.y, course), radius)
+            else:
+                leg = path_to_point(pose, (wp.x, wp.y), radius, transit_only=transit_only)
             legs.append(leg)
             pose = (wp.x, wp.y, leg.end[2])
             v_turn = wp.speed

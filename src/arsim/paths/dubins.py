@@ -228,6 +228,9 @@ def word_length(start: Sequence[float], end: Sequence[float], radius: float, wor
 
 def shortest_path(start: Sequence[float], end: Sequence[float], radius: float) -> DubinsPath:
     """Shortest path of turn radius ``radius`` (m) from pose ``start`` to pose ``end``."""
+    a, b, r = _pose(start, "start"), _pose(end, "end"), _radius(radius)
+    if _same_point(a, b[0], b[1], r) and _mod2pi(b[2] - a[2]) == 0.0:
+        return DubinsPath(a, "LSL", (0.0, 0.0, 0.0), r)
     best: DubinsPath | None = None
     for word in WORDS:
         path = word_path(start, end, radius, word)
@@ -235,6 +238,15 @@ def shortest_path(start: Sequence[float], end: Sequence[float], radius: float) -
             best = path
     assert best is not None  # LSL and RSR always exist
     return best
+
+
+def _same_point(start: Pose, px: float, py: float, r: float) -> bool:
+    """Whether (px, py) is the start position, to 0.1 micrometre (or 1e-9 of the radius).
+
+    Then the path has length zero: the tangent constructions would read a point on the
+    start circle, a rounding away, as a full turn away (and a pose-to-pose path as a loop).
+    """
+    return math.hypot(px - start[0], py - start[1]) <= min(1e-7, _COINCIDENT_EPS * r)
 
 
 def _turn_straight(start: Pose, px: float, py: float, r: float, sign: float) -> DubinsPath | None:
@@ -290,6 +302,8 @@ def path_to_point(
     if len(point) != 2 or not all(math.isfinite(float(v)) for v in point):
         raise InputRangeError("a point is two finite numbers (x, y)", field="point")
     px, py = float(point[0]), float(point[1])
+    if _same_point(a, px, py, r):
+        return DubinsPath(a, "LS", (0.0, 0.0), r)
     candidates = [_turn_straight(a, px, py, r, s) for s in (-1.0, 1.0)]
     if not transit_only:
         candidates += [_turn_turn(a, px, py, r, s) for s in (-1.0, 1.0)]

@@ -103,7 +103,7 @@ def test_records_are_1_hz_with_the_documented_columns(conventional: SimulationRe
     np.testing.assert_allclose(np.diff(one.t_s), 1.0)
     assert set(df.phase.astype(str)) == {"approach", "missed_approach"}
     assert df.fuel_kg.groupby(df.aircraft).apply(lambda s: s.is_monotonic_increasing).all()
-    assert df.bank_deg.abs().max() <= 30.0 + 1e-9
+    assert df.bank_deg.abs().max() <= 35.0 + 1e-9  # FlightLimits.max_bank
 
 
 def test_smaller_step_gives_the_same_answer(conventional: SimulationResult) -> None:

@@ -28,6 +28,7 @@ from arsim.flight.guidance import (
     GuidanceGains,
     Projection,
     bank_for_heading_rate,
+    curvature_ahead,
     heading_rate_command,
     project,
 )
@@ -44,8 +45,8 @@ BoolArray = npt.NDArray[np.bool_]
 class FlightLimits:
     """Bounds of the flyable aircraft (transport-category values; BADA gives the climb rate)."""
 
-    max_bank: float = math.radians(30.0)
-    """Largest bank the autopilot commands, rad (nominal turns are flown at 25 deg)."""
+    max_bank: float = math.radians(35.0)
+    """Largest bank, rad: BADA 3's nominal bank for civil flight (references turn at 25)."""
     roll_rate: float = math.radians(5.0)
     """Largest roll rate, rad/s."""
     max_accel: float = 0.6
@@ -137,10 +138,9 @@ class Fleet:
         self.ds[idx] = proj.ds
         v = self.gs[idx]
 
-        # Lateral: curvature a few seconds ahead (the next piece if that is where it is).
-        ahead = proj.ds + v * gains.anticipation_s
-        nxt = np.where((ahead > r.s_end[k] - r.s0[k]) & (k < self.last_piece[idx]), k + 1, k)
-        psi_dot = heading_rate_command(gains, v, self.heading[idx], proj, r.curvature[nxt])
+        # Lateral: the mean curvature of the next few seconds of path.
+        kappa = curvature_ahead(r, k, self.last_piece[idx], proj.ds, v * gains.anticipation_s)
+        psi_dot = heading_rate_command(gains, v, self.heading[idx], proj, kappa)
         bank_cmd = np.clip(bank_for_heading_rate(v, psi_dot), -lim.max_bank, lim.max_bank)
         bank = self.bank[idx]
         bank = bank + np.clip(bank_cmd - bank, -lim.roll_rate * dt, lim.roll_rate * dt)

@@ -81,17 +81,44 @@ class GuidanceGains:
     back at an intercept angle of at most ``max_intercept`` (rad).
     """
 
-    lateral_period_s: float = 25.0
-    damping: float = 0.7
+    lateral_period_s: float = 35.0
+    damping: float = 1.0
     max_intercept: float = math.radians(30.0)
-    anticipation_s: float = 2.5
-    """Look this far ahead for the curvature, s: half the 5 s a 25 deg roll-in takes."""
+    anticipation_s: float = 3.0
+    """Fly the mean curvature of the next few seconds of path, s (a 25 deg roll takes 5 s)."""
     altitude_time_s: float = 8.0
     """Time constant of the altitude error correction, s."""
     speed_time_s: float = 10.0
     """Time constant of the speed error correction, s."""
     altitude_capture_m: float = 0.5
     """Within this of a level target altitude the aircraft holds it exactly, m."""
+
+
+def curvature_ahead(
+    routes: RouteTable,
+    k: IntArray,
+    last: IntArray,
+    ds: FloatArray,
+    window: FloatArray,
+    pieces: int = 4,
+) -> FloatArray:
+    """Mean curvature (1/m) of the path over [ds, ds + window] from piece k on.
+
+    The heading change over the window divided by its length: the turn the aircraft
+    must already be rolling into, and blind to slivers of arc a few metres long. Looks
+    at most ``pieces`` pieces ahead, never past the route's last piece ``last``.
+    """
+    start = routes.s0[k] + ds
+    end = start + np.maximum(window, 1.0)
+    turned = np.zeros_like(ds)
+    for step in range(pieces):
+        j = np.minimum(k + step, last)
+        lo = np.maximum(routes.s0[j], start) if step else start
+        hi = np.minimum(routes.s_end[j], end) if step < pieces - 1 else end
+        hi = np.where(j == last, end, hi)
+        fresh = (k + step <= last) | (step == 0)
+        turned += np.where(fresh, routes.curvature[j] * np.maximum(hi - lo, 0.0), 0.0)
+    return turned / (end - start)
 
 
 def heading_rate_command(

@@ -345,9 +345,10 @@ def test_ghost_on_final_is_not_a_leader() -> None:
 def test_history_falls_back_when_the_leader_joined_final_ahead() -> None:
     # LEAD flew a first approach (on final from 10 NM down to 2 NM at 70 m/s), went around
     # (off final), and is reinjected at 4 NM at t = 0, 60 m/s; FOLLOW is 2000 m behind at
-    # 70 m/s. Until FOLLOW reaches 4 NM the leader's stint does not reach back: the spec's
-    # gap / v_follower; after, the time since LEAD was at FOLLOW's distance. The first
-    # approach is another stint and is never used.
+    # 70 m/s. Until FOLLOW reaches 4 NM the leader's stint does not reach back: the time
+    # since LEAD joined at 4 NM plus FOLLOW's remaining way to 4 NM at its own speed;
+    # after, the time since LEAD was at FOLLOW's distance. The first approach is another
+    # stint and is never used.
     first = np.arange(-600.0, -400.0)
     d_first = 2 * NM + 70.0 * (-400.0 - first)
     t = np.arange(0.0, 61.0)
@@ -365,8 +366,8 @@ def test_history_falls_back_when_the_leader_joined_final_ahead() -> None:
     records["ghost"] = False
     spacings = np.array(spacing_per_record(records, TBS))[-t.size :]
     reached = d_follow <= 4 * NM
-    gap = (d_follow - d_lead) / 70.0
-    np.testing.assert_allclose(spacings[~reached], gap[~reached])
+    extrapolated = t + (d_follow - 4 * NM) / 70.0
+    np.testing.assert_allclose(spacings[~reached], extrapolated[~reached])
     tau = (4 * NM - d_follow) / 60.0  # when LEAD was where FOLLOW is
     np.testing.assert_allclose(spacings[reached], (t - tau)[reached])
     assert reached.any() and (~reached).any()
@@ -537,12 +538,16 @@ def brute_force(records: pd.DataFrame, minima: SeparationMinima) -> tuple[set[tu
             h = math.hypot(a["x_m"] - b["x_m"], a["y_m"] - b["y_m"]) / NM
             v = abs(a["alt_m"] - b["alt_m"]) / FT
             if minima.time_s is not None and a["on_final"] and b["on_final"]:
-                lead, follow = sorted([a, b], key=lambda r: r["dist_to_threshold_m"])
+                # the follower is the one farther out; on a tie, the lower id (as the monitor)
+                far = a["dist_to_threshold_m"] >= b["dist_to_threshold_m"]
+                lead, follow = (b, a) if far else (a, b)
                 gap = follow["dist_to_threshold_m"] - lead["dist_to_threshold_m"]
                 spacing = gap / follow["gs_mps"]
                 if minima.spacing == "history":
                     d_f = follow["dist_to_threshold_m"]
-                    spacing = history_spacing(records, lead["aircraft"], t, d_f, spacing)
+                    spacing = history_spacing(
+                        records, lead["aircraft"], follow["aircraft"], t, d_f, follow["gs_mps"]
+                    )
                 mins["s"] = min(mins["s"], spacing)
                 if spacing < minima.time_s - minima.time_tolerance_s:
                     samples.add((a["aircraft"], b["aircraft"], t, "time"))
@@ -557,23 +562,45 @@ def brute_force(records: pd.DataFrame, minima: SeparationMinima) -> tuple[set[tu
 
 
 def history_spacing(
-    records: pd.DataFrame, leader: object, t: float, d_f: float, fallback: float
+    records: pd.DataFrame, leader: object, follower: object, t: float, d_f: float, v_f: float
 ) -> float:
     """The history spacing by hand: walk back the leader's stint on final, interpolate."""
-    own = records[(records["aircraft"] == leader) & (records["t_s"] <= t)].sort_values("t_s")
+    ts, d = stint(records, leader, t, future=False)
+    if d[0] >= d_f:
+        return t - first_time_at(ts, d, d_f)
+    # The leader joined the final ahead of the follower: compare passage times at the
+    # leader's first point when the follower's whole stint (all records) reaches it,
+    # else extrapolate at the follower's speed.
+    tf, df = stint(records, follower, t, future=True)
+    if df[0] >= d[0] >= df.min():
+        return first_time_at(tf, df, d[0]) - ts[0]
+    return t - ts[0] + (d_f - d[0]) / v_f
+
+
+def stint(
+    records: pd.DataFrame, aircraft: object, t: float, *, future: bool
+) -> tuple[np.ndarray, np.ndarray]:
+    """Times and distances of the aircraft's run of records on final holding time t."""
+    own = records[records["aircraft"] == aircraft].sort_values("t_s")
+    times = own["t_s"].to_numpy()
     final = own["on_final"].to_numpy(dtype=bool)
-    start = len(own)
+    now = int(np.flatnonzero(times == t)[0])
+    start = now
     while start > 0 and final[start - 1]:
         start -= 1
-    d = own["dist_to_threshold_m"].to_numpy()[start:]
-    ts = own["t_s"].to_numpy()[start:]
-    if d[0] < d_f:
-        return fallback
-    j = int(np.flatnonzero(d <= d_f)[0])  # the first record at or inside d_f
+    end = now + 1
+    while future and end < len(own) and final[end]:
+        end += 1
+    return times[start:end], own["dist_to_threshold_m"].to_numpy()[start:end]
+
+
+def first_time_at(ts: np.ndarray, d: np.ndarray, dist: float) -> float:
+    """First time the records (ts, d) were at or inside dist, interpolated."""
+    j = int(np.flatnonzero(d <= dist)[0])  # the first record at or inside dist
     if j == 0:
-        return t - ts[0]
+        return float(ts[0])
     i = int(np.argmin(d[:j]))  # the first record at the closest distance before it
-    return t - (ts[i] + (ts[j] - ts[i]) * (d[i] - d_f) / (d[i] - d[j]))
+    return float(ts[i] + (ts[j] - ts[i]) * (d[i] - dist) / (d[i] - d[j]))
 
 
 @st.composite

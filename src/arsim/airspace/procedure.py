@@ -103,6 +103,8 @@ class Procedure:
         _check_altitudes(spec, self.runway.elevation, source)
         self.entry = self.waypoints[spec.entry or spec.approach[0]]
         self.iaf = self.waypoints[spec.iaf or spec.approach[0]]
+        self.in_trail_from = self.waypoints[spec.in_trail_from or spec.approach[-2]]
+        """Approach fix from which arrivals are sequenced in trail by time (default the FAP)."""
         self.missed_approach = self._missed_approach(spec, source)
 
     # --- the sequences ------------------------------------------------------------------
@@ -290,7 +292,7 @@ def _check_names(spec: ProcedureSpec, source: str) -> None:
             source=source,
             field=f"approach[{spec.approach.index(spec.runway.end)}]",
         )
-    for field in ("entry", "iaf"):
+    for field in ("entry", "iaf", "in_trail_from"):
         name = getattr(spec, field)
         need(name, field)
         if name is not None and name not in spec.approach:

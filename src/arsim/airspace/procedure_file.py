@@ -117,6 +117,7 @@ class ProcedureSpec(_Spec):
     approach: list[str] = Field(min_length=2)
     entry: str | None = None
     iaf: str | None = None
+    in_trail_from: str | None = None
     missed_approach: MissedApproachSpec
 
 

@@ -10,6 +10,9 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any, Protocol
 
+import numpy as np
+import numpy.typing as npt
+
 from arsim.airspace import Procedure, Waypoint
 from arsim.paths import ReferenceTrajectory
 
@@ -34,6 +37,16 @@ class MissedApproachContext:
     spacing_s: float
 
 
+class TrailRule(Protocol):
+    """Where an aircraft on a cleared route counts as in trail, and its distance to go."""
+
+    def along(
+        self, s: npt.NDArray[np.float64], t: npt.NDArray[np.float64]
+    ) -> tuple[npt.NDArray[np.bool_], npt.NDArray[np.float64]]:
+        """In trail or not, and distance to threshold (m), at route distances s at times t."""
+        ...
+
+
 @dataclass(frozen=True)
 class Clearance:
     """Waypoints to fly from the aircraft's present position, and what they are for."""
@@ -43,6 +56,20 @@ class Clearance:
     waypoints: tuple[Waypoint, ...]
     details: dict[str, Any] = field(default_factory=dict)
     """What the controller worked out (for ARS: gap, ghost, reinjection point)."""
+    in_trail_from_m: float | None = None
+    """Distance along the cleared route from which the aircraft counts as in trail on
+    final, m (None: from the procedure's in-trail fix, as every arrival)."""
+    climb_out_to: str | None = None
+    """Waypoint ending the straight climb-out on the runway track: until there the
+    aircraft is still in trail ahead of its follower, its distance to the threshold
+    running on (negative) along the runway line."""
+    ghost: ReferenceTrajectory | None = None
+    """ARS: the ghost aircraft whose slot the aircraft takes."""
+    reference: ReferenceTrajectory | None = None
+    """The reference ATC predicted with, when it built one (the engine then flies it)."""
+    trail: TrailRule | None = None
+    """How the separation monitor places the aircraft in the sequence (None: as any
+    arrival, with the climb-out and in-trail fields above)."""
 
 
 class MissedApproachPolicy(Protocol):
@@ -61,4 +88,4 @@ class ConventionalMissedApproach:
     def clearance(self, ctx: MissedApproachContext) -> Clearance:
         """The whole conventional missed approach from the MAPt back to the threshold."""
         waypoints = ctx.procedure.conventional_missed_approach(include_mapt=True)
-        return Clearance(self.name, tuple(waypoints))
+        return Clearance(self.name, tuple(waypoints), climb_out_to=waypoints[0].name)

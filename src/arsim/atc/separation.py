@@ -98,10 +98,12 @@ class SeparationMinima:
       run of consecutive records on final; a record off final ends a stint, a missing
       record does not). The leader's time at a distance is the FIRST time it was at or
       inside it (a running minimum of its distance), so a distance that wobbles back by
-      noise does not move it. Fallback: when the leader's stint starts closer to the
-      threshold than the follower now is (a leader that joined the final ahead of the
-      follower's position, e.g. a reinjected aircraft, or records that begin mid-final),
-      that pair-record uses the ``"follower"`` formula.
+      noise does not move it. Where the leader's stint starts closer to the threshold
+      than the follower now is (a leader that joined the final ahead of the follower's
+      position, e.g. a reinjected aircraft, records that begin mid-final, or a follower
+      a few metres before its leader's first record on final), the spacing is the time
+      since the leader's first record plus the follower's remaining way to that point at
+      the follower's speed.
     - ``"follower"`` (the spec): ``(d_follower - d_leader) / v_follower``, the gap at the
       follower's current speed; it underestimates the spacing when the flow decelerates
       on final.
@@ -478,8 +480,25 @@ class _FinalHistory:
         out[order] = stint_row
         return out
 
-    def time_at(self, stint: IntArray, dist: FloatArray) -> FloatArray:
-        """Time (s) at which ``stint`` was first at ``dist`` (m); NaN before its start.
+    def time_at(
+        self,
+        stint: IntArray,
+        dist: FloatArray,
+        speed: FloatArray,
+        follower: IntArray | None = None,
+        now: FloatArray | None = None,
+    ) -> FloatArray:
+        """Time (s) at which ``stint`` was first at ``dist`` (m).
+
+        Beyond the stint's first record (farther from the threshold than it has been
+        seen on final) the time is extrapolated back from that record at ``speed`` (m/s,
+        the follower's): t_first - (dist - d_first) / speed. So a follower entering the
+        final a few metres before its leader's first record is not judged by a distance
+        ratio, and a leader that joined the final late (a reinjected aircraft) gives the
+        follower's formula from its joining point. Given the ``follower``'s stints and the
+        times ``now`` of the samples, where the follower's own records already reach the
+        leader's first point (all records judged at once), the spacing is instead the
+        difference of the two aircraft's passage times at that point.
 
         Every ``stint`` must be open at some row of the last :meth:`record` and ``dist``
         not below that stint's distance at such a row (the follower is behind its leader).
@@ -495,10 +514,26 @@ class _FinalHistory:
             self._axis = (np.flatnonzero(head), block * span + (d_max - self.d), span, d_max)
         heads, axis, span, d_max = self._axis
         k = np.searchsorted(self.stint[heads], stint)
-        covered = dist <= self.d[heads[k]]
-        tau = np.full(dist.size, np.nan)
+        first = heads[k]
+        covered = dist <= self.d[first]
+        tau = self.t[first] - (dist - self.d[first]) / speed
         tau[covered] = np.interp(k[covered] * span + (d_max - dist[covered]), axis, self.t)
+        if follower is not None and now is not None and not covered.all():
+            # Where the follower's own records reach the leader's first point on final
+            # (judging all records at once), the spacing is the difference of the two
+            # passage times there: tau = t_now - (t_follower_there - t_leader_there).
+            ahead = np.flatnonzero(~covered)
+            kf = np.searchsorted(self.stint[heads], follower[ahead])
+            reached = self._reaches(kf, self.d[first[ahead]])
+            at = ahead[reached]
+            t_f = np.interp(kf[reached] * span + (d_max - self.d[first[at]]), axis, self.t)
+            tau[at] = now[at] - (t_f - self.t[first[at]])
         return tau
+
+    def _reaches(self, k: IntArray, dist: FloatArray) -> npt.NDArray[np.bool_]:
+        """Whether the stints of block index k have records at or inside ``dist`` (m)."""
+        heads = self._axis[0] if self._axis is not None else np.zeros(0, dtype=np.intp)
+        return (self.d[heads[k]] >= dist) & (np.minimum.reduceat(self.d, heads)[k] <= dist)
 
     def prune(self) -> None:
         """Drop the samples of stints no longer open (they can lead no one any more)."""
@@ -600,9 +635,14 @@ class SeparationMonitor:
                 gap_s = np.abs(di - dj) / v
                 if stint_of is not None:
                     leader = np.where(di >= dj, tj, ti)
-                    tau = self._history.time_at(stint_of[leader], recs.dist[follower])
-                    # the fallback where the leader's stint does not reach back: the gap
-                    gap_s = np.where(np.isnan(tau), gap_s, recs.t[follower] - tau)
+                    tau = self._history.time_at(
+                        stint_of[leader],
+                        recs.dist[follower],
+                        v,
+                        stint_of[follower],
+                        recs.t[follower],
+                    )
+                    gap_s = recs.t[follower] - tau
                 spacing[timed] = gap_s
                 if timed.any():
                     self._min_spacing = min(self._min_spacing, float(spacing[timed].min()))

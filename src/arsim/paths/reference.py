@@ -29,7 +29,7 @@ from __future__ import annotations
 
 import copy
 import math
-from collections.abc import Sequence
+from collections.abc import Collection, Sequence
 from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
@@ -94,18 +94,32 @@ class TrajectoryState(NamedTuple):
 
 
 def _speed_pieces(
-    lengths: Sequence[float], speeds: Sequence[float], v_start: float, max_accel: float
+    lengths: Sequence[float],
+    speeds: Sequence[float],
+    v_start: float,
+    max_accel: float,
+    late: Sequence[bool] | None = None,
 ) -> tuple[list[float], list[float], list[float]]:
-    """Start distance (m), start speed (m/s) and acceleration (m/s^2) of each speed piece."""
+    """Start distance (m), start speed (m/s) and acceleration (m/s^2) of each speed piece.
+
+    A leg flagged in ``late`` keeps its entry speed as long as it can and changes at the
+    end, reaching its waypoint's speed on arrival (when the leg is long enough).
+    """
     s0: list[float] = []
     v0: list[float] = []
     acc: list[float] = []
     s_leg, v = 0.0, v_start
-    for length, target in zip(lengths, speeds, strict=True):
+    flags = late if late is not None else [False] * len(lengths)
+    for length, target, at_end in zip(lengths, speeds, flags, strict=True):
         s, end = s_leg, s_leg + length
         if v != target and length > 0.0:
             a = math.copysign(max_accel, target - v)
             need = abs(target * target - v * v) / (2.0 * max_accel)
+            if at_end and need < length:
+                s0.append(s)
+                v0.append(v)
+                acc.append(0.0)
+                s = end - need
             s0.append(s)
             v0.append(v)
             acc.append(a)
@@ -143,7 +157,10 @@ class ReferenceTrajectory:
     ``start_alt`` (m) and ``start_speed`` (m/s) default to the first waypoint's altitude
     and speed; ``bank`` (rad) sets the turn radius of each leg from its speed;
     ``max_accel`` (m/s^2) bounds speed changes. ``transit_only`` is passed to
-    :func:`~arsim.paths.dubins.path_to_point`. A waypoint name that occurs twice is
+    :func:`~arsim.paths.dubins.path_to_point`. The legs to the waypoints named in
+    ``arrive_at_speed`` keep their entry speed and reach the waypoint's speed on arrival
+    (a speed to be at, not to fly at: an ARS reinjection point). A waypoint name that
+    occurs twice is
     looked up at its first occurrence; a waypoint at the previous point's horizontal
     position but at another altitude is an error (no distance to climb or descend on).
     """
@@ -159,6 +176,7 @@ class ReferenceTrajectory:
         bank: float = NOMINAL_BANK,
         max_accel: float = DEFAULT_MAX_ACCEL,
         transit_only: bool = False,
+        arrive_at_speed: Collection[str] = (),
     ):
         wps = tuple(waypoints)
         if len(wps) < (2 if start is None else 1):
@@ -226,7 +244,13 @@ class ReferenceTrajectory:
         # Speed table: constant-acceleration pieces and the time at each piece start.
         p_s0, p_v0, p_a = (
             np.array(col, dtype=float)
-            for col in _speed_pieces(lengths, [wp.speed for wp in targets], v_start, max_accel)
+            for col in _speed_pieces(
+                lengths,
+                [wp.speed for wp in targets],
+                v_start,
+                max_accel,
+                [wp.name in arrive_at_speed for wp in targets],
+            )
         )
         p_ds = np.diff(np.append(p_s0, self.length))
         p_v1 = np.sqrt(np.maximum(p_v0**2 + 2.0 * p_a * p_ds, 0.0))

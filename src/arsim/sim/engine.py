@@ -17,11 +17,13 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from arsim.airspace import Procedure, load_procedure
+from arsim.atc.ars import AUX_NAMES, AircraftReinjectionSystem, ArsSettings
 from arsim.atc.missed_approach import (
     Clearance,
     ConventionalMissedApproach,
     MissedApproachContext,
     MissedApproachPolicy,
+    TrailRule,
 )
 from arsim.errors import ArsimUserError
 from arsim.flight import Fleet, FlightLimits, RouteTable
@@ -68,6 +70,8 @@ class SimulationResult:
     back_at: tuple[float, float] | None = None
     """(t_s, fuel_kg) at its second passage over the MAPt."""
     landed: dict[int, float] = field(default_factory=dict)
+    reinjected_at: float | None = None
+    """ARS: time the aborting aircraft flew over the reinjection point, s."""
 
 
 class Simulation:
@@ -93,7 +97,11 @@ class Simulation:
                 f"{c.min_mass:.0f}-{c.max_mass:.0f} kg",
                 field="--mass-kg",
             )
-        self.policy = policy or ConventionalMissedApproach()
+        self.policy = policy or (
+            AircraftReinjectionSystem(ArsSettings(t1_s=sc.t1_s))
+            if sc.missed_approach == "ars"
+            else ConventionalMissedApproach()
+        )
         self.flow = arrival_flow(sc.n_aircraft, sc.spacing_s, gap_after=sc.gap_leader)
         self.routes = RouteTable()
         approach = self.procedure.approach_from(self.procedure.entry.name, include_mapt=True)
@@ -112,25 +120,42 @@ class Simulation:
         self.next_wp = np.zeros(n, dtype=np.intp)
         self.wp_end = np.zeros(n, dtype=np.intp)
         self.final_start = np.full(n, math.inf)
-        """Along-route distance where each aircraft's final approach begins (the FAP), m."""
+        """Along-route distance from which each aircraft is in trail on final, m."""
+        self.climb_end = np.zeros(n)
+        """Along-route distance where a missed approach's straight climb-out ends, m."""
+        self.climb_d0 = np.zeros(n)
+        """Distance to threshold where that climb-out began (runs on negative), m."""
+        self.trail_rules: dict[int, TrailRule] = {}
+        """Aircraft whose place in the sequence their clearance defines (ARS)."""
+        self._t = 0.0
         self.references: list[ReferenceTrajectory | None] = [
             self.approach.shifted(t) for t in self.flow.entry_times
         ]
 
     # -- routes -------------------------------------------------------------------------
 
-    def _give_route(self, i: int, route: int) -> None:
-        """Aircraft i follows ``route`` from its start; watch that route's waypoints."""
+    def _give_route(self, i: int, route: int, in_trail_from_m: float | None = None) -> None:
+        """Aircraft i follows ``route`` from its start; watch that route's waypoints.
+
+        It counts as in trail on final from ``in_trail_from_m`` along the route (default:
+        from the procedure's in-trail fix, if the route passes it).
+        """
         self.fleet.assign(i, route)
         first, end = self.routes.waypoint_range(route)
         self.next_wp[i], self.wp_end[i] = first, end
-        fap = self.procedure.approach[-2].name  # the fix that starts the final segment
+        self.climb_end[i] = 0.0
+        if in_trail_from_m is not None:
+            self.final_start[i] = in_trail_from_m
+            return
+        self.final_start[i] = self._waypoint_distance(route, self.procedure.in_trail_from.name)
+
+    def _waypoint_distance(self, route: int, name: str) -> float:
+        """Along-route distance of the last waypoint ``name`` of ``route``, m (inf if none)."""
+        first, end = self.routes.waypoint_range(route)
         names = self.routes.wp_name[first:end]
-        self.final_start[i] = (
-            self.routes.wp_s[first + len(names) - 1 - names[::-1].index(fap)]
-            if fap in names
-            else math.inf
-        )
+        if name not in names:
+            return math.inf
+        return float(self.routes.wp_s[first + len(names) - 1 - names[::-1].index(name)])
 
     def _spawn(self, i: int) -> None:
         self.fleet.spawn(i, self.approach_route, self.mass)
@@ -161,11 +186,20 @@ class Simulation:
             s_before, fuel_before = fleet.progress(), fleet.fuel.copy()
             fleet.step(dt)
             step += 1
-            t = step * dt
+            t = self._t = step * dt
             self._check_finite(t)
             self._events(result, s_before, fuel_before, t, dt, progress)
             if step % per_record == 0:
-                records.append(t, fleet, self.phase, self.final_start, self.routes)
+                records.append(
+                    t,
+                    fleet,
+                    self.phase,
+                    self.routes,
+                    self.final_start,
+                    self.climb_end,
+                    self.climb_d0,
+                    self.trail_rules,
+                )
             if spawned.all() and not fleet.active.any():
                 return result
             if t > t_limit:
@@ -228,18 +262,22 @@ class Simulation:
         ):
             result.missed_at = (t, fuel)
             result.events.append(Event(t, i, "missed_approach", name, fuel))
-            self._missed_approach(result, i, t)
+            self._missed_approach(result, i)
         elif name == mapt and self.phase[i] != APPROACH and result.back_at is None:
             result.back_at = (t, fuel)
+        elif name == AUX_NAMES[2] and self.phase[i] == REINJECTION:
+            result.reinjected_at = t
         elif last:
             result.landed[i] = t
             result.events.append(Event(t, i, "landed", name, fuel))
             self.fleet.active[i] = False
             self.references[i] = None
+            self.trail_rules.pop(i, None)
 
-    def _missed_approach(self, result: SimulationResult, i: int, t: float) -> None:
-        """ATC's clearance for aircraft i, flown from where it is now."""
+    def _missed_approach(self, result: SimulationResult, i: int) -> None:
+        """ATC's clearance for aircraft i, flown from where it is at the end of this step."""
         f = self.fleet
+        t = self._t
         pose = (float(f.x[i]), float(f.y[i]), float(f.heading[i]))
         ctx = MissedApproachContext(
             self.procedure,
@@ -253,9 +291,16 @@ class Simulation:
         )
         clearance = self.policy.clearance(ctx)
         result.clearance = clearance
-        reference = ReferenceTrajectory(
+        reference = clearance.reference or ReferenceTrajectory(
             clearance.waypoints, pose, start_alt=float(f.alt[i]), start_speed=float(f.gs[i]), t0=t
         )
         self.references[i] = reference
-        self._give_route(i, self.routes.add(reference))
+        remaining = float(self.routes.s_end[f.last_piece[i]] - f.progress()[i])
+        route = self.routes.add(reference)
+        self._give_route(i, route, clearance.in_trail_from_m)
+        if clearance.climb_out_to is not None:
+            self.climb_end[i] = self._waypoint_distance(route, clearance.climb_out_to)
+            self.climb_d0[i] = remaining
+        if clearance.trail is not None:
+            self.trail_rules[i] = clearance.trail
         self.phase[i] = REINJECTION if clearance.procedure == "ars" else MISSED_APPROACH

@@ -16,7 +16,10 @@ import pandas as pd
 from arsim.performance import CONFIG_NAMES
 
 if TYPE_CHECKING:
+    from collections.abc import Mapping
+
     from arsim.airspace import LocalFrame
+    from arsim.atc.missed_approach import TrailRule
     from arsim.flight import Fleet, RouteTable
 
 _FIELDS = (
@@ -58,16 +61,33 @@ class RecordBuffer:
         t: float,
         fleet: Fleet,
         phase: npt.NDArray[np.int8],
-        final_start: npt.NDArray[np.float64],
         routes: RouteTable,
+        final_start: npt.NDArray[np.float64],
+        climb_end: npt.NDArray[np.float64],
+        climb_d0: npt.NDArray[np.float64],
+        trail_rules: Mapping[int, TrailRule] | None = None,
     ) -> None:
-        """Record every active aircraft of ``fleet`` at time t (s)."""
+        """Record every active aircraft of ``fleet`` at time t (s).
+
+        An aircraft is in trail on final from ``final_start`` along its route, and on a
+        missed approach's straight climb-out (up to ``climb_end``), where its distance to
+        the threshold runs on from ``climb_d0`` along the runway line (negative past it);
+        an aircraft in ``trail_rules`` (a reinjected one) is placed by its own rule.
+        """
         i = np.flatnonzero(fleet.active)
         if i.size == 0:
             return
         gs, vs = fleet.gs[i], fleet.alt_rate[i]
         progress = routes.s0[fleet.piece[i]] + fleet.ds[i]
-        route_length = routes.s_end[fleet.last_piece[i]]
+        climbing = progress < climb_end[i]
+        to_threshold = np.where(
+            climbing, climb_d0[i] - progress, routes.s_end[fleet.last_piece[i]] - progress
+        )
+        on_final = climbing | (progress >= final_start[i])
+        for aircraft, rule in (trail_rules or {}).items():
+            row = np.flatnonzero(i == aircraft)
+            if row.size:
+                on_final[row], to_threshold[row] = rule.along(progress[row], np.full(row.size, t))
         self._chunks.append(
             {
                 "aircraft": i.astype(np.int32),
@@ -88,8 +108,8 @@ class RecordBuffer:
                 "fuel_kg": fleet.fuel[i].copy(),
                 "mass_kg": fleet.mass[i].copy(),
                 "phase": phase[i].copy(),
-                "on_final": progress >= final_start[i],
-                "dist_to_threshold_m": route_length - progress,
+                "on_final": on_final,
+                "dist_to_threshold_m": to_threshold,
                 "cross_track_m": fleet.cross[i].copy(),
             }
         )

@@ -54,6 +54,10 @@ runway:
 approach: [LOJAS, TOLSU, MARTIN, MG403, MG402, MG401, RWY13]
 entry: LOJAS
 iaf: TOLSU
+# From this fix on, arrivals fly one after the other on the same path and are separated
+# in time (the paper's time-based separation, Ts), not by the 3 NM radar minimum: after
+# MARTIN the approach runs within 16 deg of the final course. Default: the FAP.
+in_trail_from: MARTIN
 
 # The conventional missed approach. The MAPt is computed: on the final segment
 # (MG401 -> RWY13) where the straight descent is decision_height_m above the threshold.

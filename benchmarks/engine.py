@@ -19,15 +19,21 @@ def measure(label: str, scenario: Scenario) -> None:
     result = sim.run()
     wall = time.perf_counter() - start
     steps = len(result.records)  # one record per airborne aircraft per 1 s step
-    print(f"{label:<44} {scenario.n_aircraft:5d} aircraft {steps:9,d} aircraft-steps "
-          f"{wall:6.2f} s  {steps / wall:10,.0f} aircraft-steps/s")
+    print(
+        f"{label:<44} {scenario.n_aircraft:5d} aircraft {steps:9,d} aircraft-steps "
+        f"{wall:6.2f} s  {steps / wall:10,.0f} aircraft-steps/s"
+    )
 
 
 def main() -> None:
-    measure("40 aircraft over 1 h, Ts = 90 s, one missed approach",
-            Scenario(spacing_s=90.0, aircraft_to_gap=4, after_gap=33))
-    measure("1000 aircraft, 1 s apart, nominal flow",
-            Scenario(spacing_s=1.0, missed_approach="none", aircraft_to_gap=0, after_gap=997))
+    measure(
+        "40 aircraft over 1 h, Ts = 90 s, one missed approach",
+        Scenario(spacing_s=90.0, aircraft_to_gap=4, after_gap=33),
+    )
+    measure(
+        "1000 aircraft, 1 s apart, nominal flow",
+        Scenario(spacing_s=1.0, missed_approach="none", aircraft_to_gap=0, after_gap=997),
+    )
 
 
 if __name__ == "__main__":

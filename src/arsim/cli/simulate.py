@@ -12,6 +12,7 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 from arsim.errors import ArsimUserError
 from arsim.sim import Scenario, Simulation, SimulationError, write_outputs
 from arsim.sim.scenario import MissedApproachName
+from arsim.units import NM
 
 
 def simulate(
@@ -43,6 +44,10 @@ def simulate(
             help="Let the mass decrease with the fuel burnt (the paper keeps it constant)."
         ),
     ] = False,
+    t1_s: Annotated[
+        float, typer.Option(help="ARS: no reinjection into a gap closer than T1 behind, s.")
+    ] = 240.0,
+    plot: Annotated[bool, typer.Option(help="Also draw DIR/maneuver.png (top view).")] = False,
 ) -> None:
     """Fly the arrival flow with one missed approach; write the 1 Hz records and a summary."""
     if missed_approach not in ("conventional", "ars", "none"):
@@ -62,6 +67,7 @@ def simulate(
         dt_s=dt_s,
         mass_kg=mass_kg,
         constant_mass=not variable_mass,
+        t1_s=t1_s,
     )
     sim = Simulation(scenario)
     err = Console(stderr=True)
@@ -84,6 +90,23 @@ def simulate(
     summary = write_outputs(result, out)
     con = Console()
     con.print(f"wrote {out / 'trajectories.parquet'} and {out / 'summary.json'}")
+    if plot:
+        from arsim.plots.maneuver import save_maneuver
+
+        con.print(f"wrote {save_maneuver(result, out / 'maneuver.png')}")
+    if missed_approach == "ars":
+        rein = summary["reinjection"]
+        if rein is None:
+            con.print(f"ARS not possible, conventional flown: {summary['fallback_reason']}")
+        else:
+            gap = rein["gap"]
+            join_nm = rein["reinjection_point"]["distance_to_threshold_m"] / NM
+            con.print(
+                f"ARS: gap behind aircraft {gap['leader']} ({rein['aircraft_between']} aircraft "
+                f"between), joined {join_nm:.1f}"
+                f" NM from the threshold, {rein['side']} downwind; timing error "
+                f"{rein['timing_error_s']:.1f} s"
+            )
     if summary["mapt_to_mapt_s"] is not None:
         con.print(
             f"{summary['missed_approach']} missed approach of aircraft "

@@ -7,6 +7,7 @@ import math
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pandas as pd
 
 from arsim.atc import SeparationMinima, check_separation
@@ -14,10 +15,48 @@ from arsim.atomic import atomic_write, atomic_write_bytes
 from arsim.performance import co2_from_fuel
 from arsim.sim.engine import PHASE_NAMES, SimulationResult
 
+GHOST_ID = -1
+"""Aircraft id of the ARS ghost in the records (it is not an aircraft of the flow)."""
+
 
 def trajectories(result: SimulationResult) -> pd.DataFrame:
-    """The 1 Hz records with latitude/longitude and phase names."""
-    return result.records.to_frame(result.procedure.frame, PHASE_NAMES)
+    """The 1 Hz records with latitude/longitude and phase names, the ARS ghost included.
+
+    The ghost (aircraft ``GHOST_ID``, ``ghost`` True) is the ideal trajectory of the slot
+    the reinjected aircraft takes, from the missed approach to the threshold; it has no
+    dynamics of its own, so its thrust and fuel columns are empty.
+    """
+    df = result.records.to_frame(result.procedure.frame, PHASE_NAMES)
+    df["ghost"] = False
+    ghost = result.clearance.ghost if result.clearance is not None else None
+    if ghost is None or result.missed_at is None or df.empty:
+        return df
+    t = np.arange(math.ceil(result.missed_at[0]), math.floor(ghost.t_end) + 1.0)
+    st = ghost.state_at(t)
+    lat, lon = result.procedure.frame.to_geodetic(st.x, st.y)
+    rows = pd.DataFrame(
+        {
+            "aircraft": np.full(t.size, GHOST_ID, dtype=df["aircraft"].dtype),
+            "t_s": t,
+            "x_m": st.x,
+            "y_m": st.y,
+            "lat": lat,
+            "lon": lon,
+            "alt_m": st.alt,
+            "heading_deg": np.degrees(st.heading),
+            "gs_mps": st.ground_speed,
+            "tas_mps": st.tas,
+            "alt_rate_mps": st.alt_rate,
+            "phase": "ghost",
+            "on_final": False,
+            "dist_to_threshold_m": ghost.length - st.distance,
+            "ghost": True,
+        }
+    )
+    out = pd.concat([df.astype({"phase": str}), rows], ignore_index=True)
+    out["phase"] = out["phase"].astype("category")
+    out["config"] = pd.Categorical(out["config"], categories=df["config"].cat.categories)
+    return out.sort_values(["t_s", "aircraft"], kind="stable").reset_index(drop=True)
 
 
 def summarize(result: SimulationResult, records: pd.DataFrame | None = None) -> dict[str, Any]:
@@ -53,7 +92,24 @@ def summarize(result: SimulationResult, records: pd.DataFrame | None = None) -> 
         out["back_at_mapt_s"] = result.back_at[0]
     if result.clearance is not None:
         out["clearance"] = [w.name for w in result.clearance.waypoints]
+    if sc.missed_approach == "ars":
+        out.update(_reinjection(result))
     return out
+
+
+def _reinjection(result: SimulationResult) -> dict[str, Any]:
+    """The ``reinjection`` object (or null and the ``fallback_reason``) of an ARS run."""
+    clearance = result.clearance
+    if clearance is None:
+        return {"reinjection": None, "fallback_reason": "no missed approach was flown"}
+    if clearance.procedure != "ars":
+        return {"reinjection": None, "fallback_reason": clearance.details.get("fallback_reason")}
+    details = dict(clearance.details)
+    flown = result.reinjected_at
+    details["ghost_id"] = GHOST_ID
+    details["flown_arrival_s"] = flown
+    details["timing_error_s"] = None if flown is None else flown - details["predicted_arrival_s"]
+    return {"reinjection": details, "fallback_reason": None}
 
 
 def write_outputs(result: SimulationResult, out_dir: Path) -> dict[str, Any]:

@@ -1,0 +1,1 @@
+"""Figures of runs and studies (matplotlib, Agg backend): no physics here."""

@@ -11,7 +11,7 @@ import sys
 
 import typer
 
-from arsim.cli import fuel, procedure, simulate
+from arsim.cli import fuel, paper, procedure, simulate
 from arsim.errors import ArsimUserError
 
 app = typer.Typer(
@@ -24,6 +24,7 @@ app = typer.Typer(
 app.command("fuel")(fuel.fuel)
 app.add_typer(procedure.app, name="procedure")
 app.command("simulate")(simulate.simulate)
+app.command("paper")(paper.paper)
 
 
 @app.callback()

@@ -164,8 +164,16 @@ class Simulation:
 
     # -- the run ------------------------------------------------------------------------
 
-    def run(self, progress: Callable[[int, int], None] | None = None) -> SimulationResult:
-        """Fly until every aircraft has landed; ``progress(landed, total)`` after each landing."""
+    def run(
+        self,
+        progress: Callable[[int, int], None] | None = None,
+        until: Callable[[SimulationResult], bool] | None = None,
+    ) -> SimulationResult:
+        """Fly until every aircraft has landed; ``progress(landed, total)`` after each landing.
+
+        ``until(result)``, checked after every step, stops the run early: the result is
+        then partial (a study that only needs to know what ATC decided stops there).
+        """
         sc, fleet = self.scenario, self.fleet
         dt = sc.dt_s
         per_record = round(1.0 / dt)
@@ -200,7 +208,7 @@ class Simulation:
                     self.climb_d0,
                     self.trail_rules,
                 )
-            if spawned.all() and not fleet.active.any():
+            if (spawned.all() and not fleet.active.any()) or (until is not None and until(result)):
                 return result
             if t > t_limit:
                 airborne = ", ".join(str(i) for i in np.flatnonzero(fleet.active))

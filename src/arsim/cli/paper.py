@@ -1,0 +1,127 @@
+"""``arsim paper``: the paper's whole evaluation, its figures and its numbers, in one command."""
+
+from __future__ import annotations
+
+import os
+import time
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from rich.console import Console
+from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+from rich.table import Table
+
+from arsim.atomic import atomic_write, atomic_write_bytes
+from arsim.errors import ArsimUserError
+from arsim.performance import load_coefficients
+
+
+def _spacings(text: str) -> tuple[float, ...]:
+    try:
+        values = tuple(float(v) for v in text.split(",") if v.strip())
+    except ValueError:
+        raise ArsimUserError(
+            f"must be numbers separated by commas, got {text!r}", field="--spacings"
+        ) from None
+    if not values or any(not v > 0 for v in values):
+        raise ArsimUserError(f"must be positive seconds, got {text!r}", field="--spacings")
+    return values
+
+
+def paper(
+    out: Annotated[Path, typer.Option(help="Directory for the table, figures and report.")] = Path(
+        "arsim-paper"
+    ),
+    aircraft: Annotated[str, typer.Option(help="ICAO aircraft designator.")] = "A320",
+    bada_dir: Annotated[
+        Path | None,
+        typer.Option(help="Directory of your BADA 3 files [default: pyBADA's demo data]."),
+    ] = None,
+    spacings: Annotated[str, typer.Option(help="Spacings Ts, s, comma separated.")] = (
+        "60,90,120,150,180"
+    ),
+    max_aircraft_to_gap: Annotated[
+        int, typer.Option(help="Largest number k of aircraft between the aborting one and the gap.")
+    ] = 8,
+    jobs: Annotated[
+        int, typer.Option(help="Processes to run cases on [default: the number of cores].")
+    ] = 0,
+) -> None:
+    """Conventional against ARS at Málaga RWY 13 for every Ts and k: table, figures, report."""
+    from arsim.experiments.paper import EXAMPLE, PaperStudy, run_study
+    from arsim.experiments.report import claims, report
+    from arsim.plots import paper as figures
+    from arsim.plots.maneuver import maneuver_figure
+
+    ts = _spacings(spacings)
+    if max_aircraft_to_gap < 1:
+        raise ArsimUserError(
+            f"must be 1 or more, got {max_aircraft_to_gap}", field="--max-aircraft-to-gap"
+        )
+    if jobs < 0:
+        raise ArsimUserError(f"must be 0 (all cores) or more, got {jobs}", field="--jobs")
+    if out.exists() and not out.is_dir():
+        raise ArsimUserError(f"{out} exists and is not a directory", field="--out")
+    load_coefficients(aircraft, bada_dir)  # a bad aircraft or directory fails here, at once
+    study = PaperStudy(
+        spacings=ts, max_aircraft_to_gap=max_aircraft_to_gap, aircraft=aircraft, bada_dir=bada_dir
+    )
+    err = Console(stderr=True)
+    start = time.perf_counter()
+    with Progress(
+        TextColumn("arsim paper"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TextColumn("runs"),
+        TimeElapsedColumn(),
+        console=err,
+        transient=True,
+    ) as bar:
+        task = bar.add_task("runs", total=len(ts) * (max_aircraft_to_gap + 1))
+        table, example = run_study(
+            study,
+            jobs=jobs or os.cpu_count() or 1,
+            progress=lambda done, total: bar.update(task, completed=done, total=total),
+        )
+    wall = time.perf_counter() - start
+
+    out.mkdir(parents=True, exist_ok=True)
+    atomic_write(out / "savings.csv", lambda fh: table.to_csv(fh, index=False))
+    written = [out / "savings.csv"]
+    figs = {
+        "instant_comparison": figures.instant_comparison(example.conventional, example.ars),
+        "time_savings": figures.savings(table, "time_saving", "Time savings"),
+        "fuel_savings": figures.savings(table, "fuel_saving", "Fuel savings"),
+        "approach_3d": figures.approach_3d(example.conventional),
+        "conventional_top": maneuver_figure(example.conventional),
+        "ars_top": maneuver_figure(example.ars),
+    }
+    for name, fig in figs.items():
+        written += figures.save(fig, out / name)
+    text = report(study, table, example, wall)
+    atomic_write_bytes(out / "report.md", text.encode())
+    written.append(out / "report.md")
+
+    con = Console()
+    summary = Table(
+        title=f"arsim paper: {aircraft}, MAPt to MAPt (Ts = {EXAMPLE[0]:g} s, k = "
+        f"{EXAMPLE[1]} is the paper's example)"
+    )
+    for col in ("Ts (s)", "k", "ARS", "time saving", "fuel saving", "fuel saved (kg)"):
+        summary.add_column(col, justify="right")
+    for r in table.itertuples():
+        pct = lambda v: "-" if v != v else f"{100 * v:.0f} %"  # noqa: E731 (NaN check)
+        summary.add_row(
+            f"{r.spacing_s:g}",
+            str(r.aircraft_to_gap),
+            "yes" if r.ars_feasible else "no",
+            pct(r.time_saving),
+            pct(r.fuel_saving),
+            "-" if r.fuel_saved_kg != r.fuel_saved_kg else f"{r.fuel_saved_kg:.0f}",
+        )
+    con.print(summary)
+    for claim in claims(table):
+        mark = {True: "agrees", False: "differs", None: "not comparable"}[claim["agrees"]]
+        con.print(f"{claim['claim']}: paper {claim['paper']}, arsim {claim['arsim']} ({mark})")
+    con.print(f"wrote {len(written)} files to {out} in {wall:.0f} s; see {out / 'report.md'}")

@@ -1,0 +1,1 @@
+"""The paper's studies and other experiments: thin compositions of the simulator."""

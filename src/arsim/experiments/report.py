@@ -1,0 +1,163 @@
+"""report.md of the paper study: the setup, the table, and the paper's claims against this run."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import pandas as pd
+
+from arsim.experiments.paper import EXAMPLE, Example, PaperStudy
+from arsim.units import NM
+
+PAPER_FUEL_SAVING = (0.55, 0.90)
+PAPER_TIME_SAVING_MIN = 0.50
+PAPER_EXAMPLE_FUEL_SAVED_KG = 1000.0
+
+
+def claims(table: pd.DataFrame) -> list[dict[str, Any]]:
+    """The paper's three claims and what this run measured, with a verdict each."""
+    ok = table[table.ars_feasible]
+    ex = table[(table.spacing_s == EXAMPLE[0]) & (table.aircraft_to_gap == EXAMPLE[1])]
+    out: list[dict[str, Any]] = []
+    if len(ok):
+        lo, hi = float(ok.fuel_saving.min()), float(ok.fuel_saving.max())
+        inside = PAPER_FUEL_SAVING[0] <= lo and hi <= PAPER_FUEL_SAVING[1]
+        out.append(
+            {
+                "claim": "fuel savings for ARS",
+                "paper": "55-90 %",
+                "arsim": f"{100 * lo:.0f}-{100 * hi:.0f} % ({len(ok)} feasible cases)",
+                "agrees": inside,
+            }
+        )
+        t_lo = float(ok.time_saving.min())
+        out.append(
+            {
+                "claim": "time savings, all cases",
+                "paper": "above 50 %",
+                "arsim": f"{100 * t_lo:.0f}-{100 * float(ok.time_saving.max()):.0f} %",
+                "agrees": t_lo > PAPER_TIME_SAVING_MIN,
+            }
+        )
+    if len(ex) and bool(ex.ars_feasible.iloc[0]):
+        saved = float(ex.fuel_saved_kg.iloc[0])
+        out.append(
+            {
+                "claim": "fuel saved, Ts = 90 s, 4 aircraft to the gap",
+                "paper": "about 1000 kg",
+                "arsim": f"{saved:.0f} kg",
+                "agrees": abs(saved - PAPER_EXAMPLE_FUEL_SAVED_KG) <= 200.0,
+            }
+        )
+    out.append(
+        {
+            "claim": "ARS possible in the plotted cases",
+            "paper": "every plotted case (the paper's figures show no gaps)",
+            "arsim": f"{len(ok)} of {len(table)} (Ts, k) cases",
+            "agrees": len(ok) == len(table),
+        }
+    )
+    return out
+
+
+def _verdict(agrees: bool | None) -> str:
+    return "n/a" if agrees is None else ("yes" if agrees else "no")
+
+
+def _num(value: float, fmt: str) -> str:
+    return "-" if value is None or (isinstance(value, float) and math.isnan(value)) else fmt % value
+
+
+def markdown_table(table: pd.DataFrame) -> str:
+    """The savings table in Markdown (one row per Ts and k)."""
+    lines = [
+        "| Ts (s) | k | ARS | conv. time (s) | ARS time (s) | time saving | conv. fuel (kg) "
+        "| ARS fuel (kg) | fuel saving | fuel saved (kg) | CO2 saved (kg) | join (NM) |",
+        "|---:|---:|:---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
+    ]
+    for r in table.itertuples():
+        lines.append(
+            f"| {r.spacing_s:g} | {r.aircraft_to_gap} | {'yes' if r.ars_feasible else 'no'} "
+            f"| {_num(r.conventional_time_s, '%.0f')} | {_num(r.ars_time_s, '%.0f')} "
+            f"| {_num(100 * r.time_saving, '%.0f %%')} | {_num(r.conventional_fuel_kg, '%.0f')} "
+            f"| {_num(r.ars_fuel_kg, '%.0f')} | {_num(100 * r.fuel_saving, '%.0f %%')} "
+            f"| {_num(r.fuel_saved_kg, '%.0f')} | {_num(r.co2_saved_kg, '%.0f')} "
+            f"| {_num(r.ars_join_distance_nm, '%.1f')} |"
+        )
+    return "\n".join(lines)
+
+
+def _reasons(table: pd.DataFrame) -> list[str]:
+    """Why ARS was not feasible, one line per infeasible (Ts, k), shortened."""
+    out = []
+    for r in table[~table.ars_feasible].itertuples():
+        reason = str(r.fallback_reason or "")
+        first = reason.split("; ")[0]
+        out.append(f"- Ts = {r.spacing_s:g} s, k = {r.aircraft_to_gap}: {first}")
+    return out
+
+
+def report(study: PaperStudy, table: pd.DataFrame, example: Example, wall_s: float) -> str:
+    """The whole report.md."""
+    perf = example.ars.performance
+    c = perf.coefficients
+    ars = study.ars
+    lines = [
+        "# arsim: the paper's study",
+        "",
+        "Carmona et al., *Fuel savings through missed approach maneuvers based on aircraft "
+        "reinjection*: conventional missed approach against the Aircraft Reinjection System "
+        "(ARS) at Málaga RWY 13, measured from MAPt to MAPt.",
+        "",
+        "## Setup",
+        "",
+        f"- Aircraft: {c.aircraft}; performance data: {c.describe_source()}.",
+        f"- Procedure: {example.ars.procedure.name} (LOJAS y corrected to 57950.47 m).",
+        f"- Spacings Ts: {', '.join(f'{t:g}' for t in study.spacings)} s; aircraft to the gap "
+        f"k: 1 to {study.max_aircraft_to_gap}; T1 = {study.t1_s:g} s; step {study.dt_s:g} s; "
+        f"mass {c.reference_mass:.0f} kg, constant (as the paper).",
+        f"- ARS circuit: climb-out {ars.climb_out_m / NM:g} NM on the runway track, downwind "
+        f"{ars.lateral_offset_m / NM:g} NM from the approach course at the missed-approach "
+        f"climb speed, join no closer than {ars.min_join_distance_m / NM:g} NM; only the gap "
+        "k aircraft behind is offered.",
+        f"- Wall time of this run: {wall_s:.0f} s.",
+        "",
+        "## The paper's claims and this run",
+        "",
+        "| claim | paper | arsim | agrees |",
+        "|---|---|---|:---:|",
+    ]
+    for claim in claims(table):
+        lines.append(
+            f"| {claim['claim']} | {claim['paper']} | {claim['arsim']} "
+            f"| {_verdict(claim['agrees'])} |"
+        )
+    lines += [
+        "",
+        "Where arsim differs, and why:",
+        "",
+        f"- The demo BADA 3 data are EUROCONTROL's dummy model {c.model}, not the licensed "
+        f"A320: wing area {c.wing_area:g} m2 where the paper quotes 122.6 m2. Absolute fuel "
+        "figures differ from the paper's; the savings, ratios of two flights of the same "
+        "model, much less. Run with `--bada-dir` on licensed files to compare.",
+        "- ARS is not feasible everywhere. The circuit (climb-out, crosswind, downwind at "
+        "3.5 NM, base) needs a ghost at least about 5 minutes behind to reach the nearest "
+        "join point at 4 NM; a ghost not yet past the IAF (TOLSU, the paper's search limit) "
+        "is not searched; a plan predicted to conflict is refused. The paper does not give "
+        "its circuit; these cases are reported, not dropped:",
+        "",
+        *_reasons(table),
+        "",
+        "## Savings",
+        "",
+        markdown_table(table),
+        "",
+        "![Time savings](time_savings.png) ![Fuel savings](fuel_savings.png)",
+        "",
+        "![Instant comparison, Ts = 90 s, k = 4](instant_comparison.png)",
+        "",
+        "![Conventional missed approach](conventional_top.png) ![ARS](ars_top.png)",
+        "",
+    ]
+    return "\n".join(lines)

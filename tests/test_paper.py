@@ -1,0 +1,131 @@
+"""``arsim paper`` on a reduced study: the files, and the invariants of the savings."""
+
+import math
+import shutil
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from arsim.cli import main
+from arsim.experiments.paper import PaperStudy, run_study
+from arsim.sim import summarize
+
+
+@pytest.fixture(scope="module")
+def paper_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    out = tmp_path_factory.mktemp("paper")
+    with pytest.raises(SystemExit) as stop:
+        main(
+            [
+                "paper",
+                "--out",
+                str(out),
+                "--spacings",
+                "90,150",
+                "--max-aircraft-to-gap",
+                "4",
+                "--jobs",
+                "2",
+            ]
+        )
+    assert stop.value.code in (0, None)
+    return out
+
+
+def test_writes_the_table_the_figures_and_the_report(paper_dir: Path) -> None:
+    for name in (
+        "instant_comparison",
+        "time_savings",
+        "fuel_savings",
+        "approach_3d",
+        "conventional_top",
+        "ars_top",
+    ):
+        for suffix in (".png", ".pdf"):
+            assert (paper_dir / f"{name}{suffix}").stat().st_size > 5000, name
+    report = (paper_dir / "report.md").read_text()
+    assert "55-90 %" in report and "about 1000 kg" in report and "demo" in report
+    table = pd.read_csv(paper_dir / "savings.csv")
+    assert len(table) == 2 * 4
+    for column in (
+        "spacing_s",
+        "aircraft_to_gap",
+        "ars_feasible",
+        "conventional_time_s",
+        "ars_time_s",
+        "time_saving",
+        "conventional_fuel_kg",
+        "ars_fuel_kg",
+        "fuel_saving",
+        "fuel_saved_kg",
+        "co2_saved_kg",
+    ):
+        assert column in table.columns
+    assert not list(paper_dir.glob(".*.tmp"))
+
+
+def test_savings_invariants(paper_dir: Path) -> None:
+    table = pd.read_csv(paper_dir / "savings.csv")
+    ok = table[table.ars_feasible]
+    assert len(ok) >= 3  # Ts = 90 s with k = 4, Ts = 150 s with k = 2..4
+    assert ((ok.time_saving > 0) & (ok.time_saving < 1)).all()
+    assert ((ok.fuel_saving > 0) & (ok.fuel_saving < 1)).all()
+    for _, rows in ok.groupby("spacing_s"):
+        assert rows.sort_values("aircraft_to_gap").ars_time_s.is_monotonic_increasing
+    pd.testing.assert_series_equal(
+        ok.fuel_saved_kg, ok.conventional_fuel_kg - ok.ars_fuel_kg, check_names=False
+    )
+    assert ok.co2_saved_kg.to_numpy() == pytest.approx(3.16 * ok.fuel_saved_kg.to_numpy())
+    infeasible = table[~table.ars_feasible]
+    assert infeasible.ars_time_s.isna().all() and infeasible.fallback_reason.notna().all()
+    example = table[(table.spacing_s == 90) & (table.aircraft_to_gap == 4)].iloc[0]
+    assert bool(example.ars_feasible)
+    assert example.ars_time_s == pytest.approx(450.0, abs=5.0)
+
+
+def test_conventional_time_and_fuel_do_not_depend_on_k() -> None:
+    study = PaperStudy()
+    two = [summarize(study.simulate(120.0, k, "conventional")) for k in (2, 6)]
+    assert two[0]["mapt_to_mapt_s"] == pytest.approx(two[1]["mapt_to_mapt_s"], abs=1e-6)
+    assert two[0]["mapt_to_mapt_fuel_kg"] == pytest.approx(two[1]["mapt_to_mapt_fuel_kg"])
+
+
+def test_a_copy_of_the_demo_bada_directory_gives_the_same_study(
+    demo_dir: Path, tmp_path: Path
+) -> None:
+    shutil.copytree(demo_dir, tmp_path / "bada")
+    small = {"spacings": (150.0,), "max_aircraft_to_gap": 2}
+    demo, _ = run_study(PaperStudy(**small))
+    user, example = run_study(PaperStudy(**small, bada_dir=tmp_path / "bada"))
+    assert example.ars.performance.coefficients.source == "user"
+    pd.testing.assert_frame_equal(demo, user)
+
+
+@pytest.mark.parametrize(
+    ("args", "field"),
+    [
+        (["--spacings", "90,abc"], "--spacings"),
+        (["--spacings", "0,90"], "--spacings"),
+        (["--max-aircraft-to-gap", "0"], "--max-aircraft-to-gap"),
+        (["--aircraft", "ZZZZ"], "--aircraft"),
+        (["--bada-dir", "/nonexistent"], "--bada-dir"),
+    ],
+)
+def test_bad_options_get_one_line_and_no_files(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, args: list[str], field: str
+) -> None:
+    out = tmp_path / "never"
+    with pytest.raises(SystemExit) as stop:
+        main(["paper", "--out", str(out), *args])
+    err = capsys.readouterr().err
+    assert stop.value.code == 2
+    assert err.startswith("error: ") and err.count("\n") == 1 and field in err
+    assert not out.exists()
+
+
+def test_report_states_the_measured_example(paper_dir: Path) -> None:
+    table = pd.read_csv(paper_dir / "savings.csv")
+    saved = table[(table.spacing_s == 90) & (table.aircraft_to_gap == 4)].fuel_saved_kg.iloc[0]
+    assert f"{saved:.0f} kg" in (paper_dir / "report.md").read_text()
+    assert math.isfinite(saved)

@@ -52,10 +52,10 @@ def claims(table: pd.DataFrame) -> list[dict[str, Any]]:
         )
     out.append(
         {
-            "claim": "ARS possible in the plotted cases",
-            "paper": "every plotted case (the paper's figures show no gaps)",
+            "claim": "ARS possible",
+            "paper": "not stated (its figures are not in the source arsim has)",
             "arsim": f"{len(ok)} of {len(table)} (Ts, k) cases",
-            "agrees": len(ok) == len(table),
+            "agrees": None,
         }
     )
     return out

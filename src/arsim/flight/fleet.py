@@ -24,6 +24,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import numpy.typing as npt
 
+from arsim import atmosphere
 from arsim.flight.guidance import (
     GuidanceGains,
     Projection,
@@ -115,17 +116,26 @@ class Fleet:
     # -- dynamics -----------------------------------------------------------------------
 
     def _locate(self, idx: IntArray, dt: float) -> Projection:
-        """Project aircraft idx on their pieces, moving on to the next piece when past one."""
+        """Project aircraft idx on their pieces, moving on to the next piece when past one.
+
+        Only the aircraft that moved on are projected again (a few per step).
+        """
         r = self.routes
+        proj = project(r, self.piece[idx], self.x[idx], self.y[idx],
+                       self.ds[idx] + self.gs[idx] * dt)  # fmt: skip
+        sub = np.arange(idx.size)
         while True:
-            k = self.piece[idx]
-            proj = project(r, k, self.x[idx], self.y[idx], self.ds[idx] + self.gs[idx] * dt)
-            past = (proj.ds >= r.s_end[k] - r.s0[k]) & (k < self.last_piece[idx])
-            if not np.any(past):
+            k = self.piece[idx[sub]]
+            past = (proj.ds[sub] >= r.s_end[k] - r.s0[k]) & (k < self.last_piece[idx[sub]])
+            if not past.any():
                 return proj
-            moved = idx[past]
+            sub = sub[past]
+            moved = idx[sub]
             self.ds[moved] -= r.s_end[self.piece[moved]] - r.s0[self.piece[moved]]
             self.piece[moved] += 1
+            again = project(r, self.piece[moved], self.x[moved], self.y[moved],
+                            self.ds[moved] + self.gs[moved] * dt)  # fmt: skip
+            proj.ds[sub], proj.cross[sub], proj.heading[sub] = again.ds, again.cross, again.heading
 
     def step(self, dt: float) -> None:
         """Advance every active aircraft by dt seconds."""
@@ -141,15 +151,15 @@ class Fleet:
         # Lateral: the mean curvature of the next few seconds of path.
         kappa = curvature_ahead(r, k, self.last_piece[idx], proj.ds, v * gains.anticipation_s)
         psi_dot = heading_rate_command(gains, v, self.heading[idx], proj, kappa)
-        bank_cmd = np.clip(bank_for_heading_rate(v, psi_dot), -lim.max_bank, lim.max_bank)
+        bank_cmd = _clip(bank_for_heading_rate(v, psi_dot), -lim.max_bank, lim.max_bank)
         bank = self.bank[idx]
-        bank = bank + np.clip(bank_cmd - bank, -lim.roll_rate * dt, lim.roll_rate * dt)
+        bank = bank + _clip(bank_cmd - bank, -lim.roll_rate * dt, lim.roll_rate * dt)
 
         # Speed along the reference profile v(s)^2 = v0^2 + 2 a ds.
         ds_piece = np.maximum(proj.ds, 0.0)
         a_ref = r.accel[k]
         v_ref = np.sqrt(np.maximum(r.v0[k] ** 2 + 2.0 * a_ref * ds_piece, 1.0))
-        gs_rate = np.clip(
+        gs_rate = _clip(
             a_ref * v / v_ref + (v_ref - v) / gains.speed_time_s, -lim.max_accel, lim.max_accel
         )
 
@@ -159,19 +169,21 @@ class Fleet:
         error = z_ref - self.alt[idx]
         vs = slope * v + error / gains.altitude_time_s
         mass = self.mass[idx]
+        alt = self.alt[idx]
         perf = self.performance
-        level_drag = perf.thrust(v, 0.0, 0.0, self.alt[idx], 0.0, mass, bank, self.delta_temp)
-        t_max = perf.max_climb_thrust(self.alt[idx], v, self.delta_temp)
-        vs_max = np.clip((t_max - level_drag - mass * gs_rate) * v / (mass * G0), 0.0, lim.max_vs)
-        vs = np.clip(vs, lim.min_vs, vs_max)
+        rho = atmosphere.density(alt, self.delta_temp)
+        level_drag = perf.thrust(v, 0.0, 0.0, alt, 0.0, mass, bank, density=rho)
+        t_max = perf.max_climb_thrust(alt, v, self.delta_temp)
+        vs_max = _clip((t_max - level_drag - mass * gs_rate) * v / (mass * G0), 0.0, lim.max_vs)
+        vs = _clip(vs, lim.min_vs, vs_max)
         hold = (slope == 0.0) & (np.abs(error) < gains.altitude_capture_m)
         vs = np.where(hold, 0.0, vs)
 
         # Performance on the flown state (Algorithms 1-2).
         tas = np.hypot(v, vs)
         gamma = np.arctan2(vs, v)
-        thrust = perf.thrust(tas, gs_rate, gamma, self.alt[idx], vs, mass, bank, self.delta_temp)
-        flow = perf.fuel_flow(tas, self.alt[idx], vs, thrust)
+        thrust = perf.thrust(tas, gs_rate, gamma, alt, vs, mass, bank, density=rho)
+        flow = perf.fuel_flow(tas, alt, vs, thrust)
 
         # Integrate: heading first, position on the mean heading of the step.
         heading = self.heading[idx]
@@ -180,7 +192,7 @@ class Fleet:
         mean_v = v + 0.5 * gs_rate * dt
         self.x[idx] += mean_v * np.sin(mean_heading) * dt
         self.y[idx] += mean_v * np.cos(mean_heading) * dt
-        self.alt[idx] = np.where(hold, z_ref, self.alt[idx] + vs * dt)
+        self.alt[idx] = np.where(hold, z_ref, alt + vs * dt)
         self.heading[idx] = np.mod(new_heading, 2.0 * math.pi)
         self.gs[idx] = v + gs_rate * dt
         self.bank[idx] = bank
@@ -191,3 +203,8 @@ class Fleet:
         self.cross[idx], self.alt_rate[idx], self.gs_rate[idx] = proj.cross, vs, gs_rate
         self.thrust[idx], self.fuel_flow[idx] = thrust, flow
         self.config[idx] = perf.configuration(vs)
+
+
+def _clip(value: FloatArray, lo: float | FloatArray, hi: float | FloatArray) -> FloatArray:
+    """np.clip without its dispatch overhead (it dominates on arrays of ten aircraft)."""
+    return np.minimum(np.maximum(value, lo), hi)

@@ -110,6 +110,9 @@ def curvature_ahead(
     """
     start = routes.s0[k] + ds
     end = start + np.maximum(window, 1.0)
+    inside = end <= routes.s_end[k]
+    if inside.all():  # the usual case: the window lies in the current piece
+        return routes.curvature[k]
     turned = np.zeros_like(ds)
     for step in range(pieces):
         j = np.minimum(k + step, last)
@@ -118,7 +121,7 @@ def curvature_ahead(
         hi = np.where(j == last, end, hi)
         fresh = (k + step <= last) | (step == 0)
         turned += np.where(fresh, routes.curvature[j] * np.maximum(hi - lo, 0.0), 0.0)
-    return turned / (end - start)
+    return np.where(inside, routes.curvature[k], turned / (end - start))
 
 
 def heading_rate_command(

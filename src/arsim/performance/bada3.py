@@ -134,16 +134,20 @@ class Bada3Performance:
         mass: ArrayLike,
         bank: ArrayLike = 0.0,
         delta_temp: ArrayLike = 0.0,
+        *,
+        density: ArrayLike | None = None,
     ) -> FloatArray:
         """Required thrust T = D + m (g h_dot / V + V_dot), N (Algorithm 1).
 
         tas m/s, tas_rate m/s^2, gamma rad, alt m, alt_rate m/s, mass kg, bank rad,
         delta_temp K. The polar is chosen from ``alt_rate`` (:meth:`configuration`).
+        ``density`` (kg/m^3), when the caller has it, replaces the ISA density of
+        ``alt`` and ``delta_temp``.
         """
         v = np.asarray(tas, dtype=float)
         hdot = np.asarray(alt_rate, dtype=float)
         m = np.asarray(mass, dtype=float)
-        rho = atmosphere.density(alt, delta_temp)
+        rho = atmosphere.density(alt, delta_temp) if density is None else np.asarray(density)
         q_s = 0.5 * rho * v * v * self.wing_area
         cl = m * G0 * np.cos(gamma) / (np.cos(bank) * q_s)
         climbing = hdot >= CLIMB_RATE

@@ -234,7 +234,6 @@ class AircraftReinjectionSystem:
             self.name,
             tuple(plan.reference.waypoints),
             details,
-            in_trail_from_m=in_trail_from(plan.reference),
             climb_out_to=AUX_NAMES[0],
             reference=plan.reference,
             trail=TrailMetric.of(plan.reference, plan.gap.ghost, _remaining(ctx)),

@@ -56,9 +56,6 @@ class Clearance:
     waypoints: tuple[Waypoint, ...]
     details: dict[str, Any] = field(default_factory=dict)
     """What the controller worked out (for ARS: gap, ghost, reinjection point)."""
-    in_trail_from_m: float | None = None
-    """Distance along the cleared route from which the aircraft counts as in trail on
-    final, m (None: from the procedure's in-trail fix, as every arrival)."""
     climb_out_to: str | None = None
     """Waypoint ending the straight climb-out on the runway track: until there the
     aircraft is still in trail ahead of its follower, its distance to the threshold

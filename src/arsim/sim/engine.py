@@ -134,19 +134,16 @@ class Simulation:
 
     # -- routes -------------------------------------------------------------------------
 
-    def _give_route(self, i: int, route: int, in_trail_from_m: float | None = None) -> None:
+    def _give_route(self, i: int, route: int) -> None:
         """Aircraft i follows ``route`` from its start; watch that route's waypoints.
 
-        It counts as in trail on final from ``in_trail_from_m`` along the route (default:
-        from the procedure's in-trail fix, if the route passes it).
+        It counts as in trail on final from the procedure's in-trail fix, if the route
+        passes it (a clearance's own trail rule, ARS's, takes over in the records).
         """
         self.fleet.assign(i, route)
         first, end = self.routes.waypoint_range(route)
         self.next_wp[i], self.wp_end[i] = first, end
         self.climb_end[i] = 0.0
-        if in_trail_from_m is not None:
-            self.final_start[i] = in_trail_from_m
-            return
         self.final_start[i] = self._waypoint_distance(route, self.procedure.in_trail_from.name)
 
     def _waypoint_distance(self, route: int, name: str) -> float:
@@ -305,7 +302,7 @@ class Simulation:
         self.references[i] = reference
         remaining = float(self.routes.s_end[f.last_piece[i]] - f.progress()[i])
         route = self.routes.add(reference)
-        self._give_route(i, route, clearance.in_trail_from_m)
+        self._give_route(i, route)
         if clearance.climb_out_to is not None:
             self.climb_end[i] = self._waypoint_distance(route, clearance.climb_out_to)
             self.climb_d0[i] = remaining

@@ -12,7 +12,7 @@ from rich.console import Console
 from rich.table import Table
 
 from arsim.errors import InputRangeError
-from arsim.performance import CONFIG_NAMES, Bada3Performance
+from arsim.performance import CONFIG_NAMES, Bada3Performance, PerformanceModel, load_performance
 from arsim.units import FPM, FT, KT
 
 
@@ -27,6 +27,9 @@ def fuel(
     bank_deg: Annotated[float, typer.Option(help="Bank angle, degrees.")] = 0.0,
     isa_offset_k: Annotated[float, typer.Option(help="ISA temperature offset, K.")] = 0.0,
     aircraft: Annotated[str, typer.Option(help="ICAO aircraft designator.")] = "A320",
+    performance: Annotated[
+        str, typer.Option(help="Performance model: bada3 or openap (open data, no licence).")
+    ] = "bada3",
     bada_dir: Annotated[
         Path | None,
         typer.Option(help="Directory of your BADA 3 files [default: pyBADA's demo data]."),
@@ -37,7 +40,14 @@ def fuel(
     as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object.")] = False,
 ) -> None:
     """Thrust and fuel flow of one flight state from the BADA 3 total-energy model."""
-    perf = Bada3Performance.load(aircraft, bada_dir, strict_paper=strict_paper)
+    if performance == "bada3":
+        perf: PerformanceModel = Bada3Performance.load(
+            aircraft, bada_dir, strict_paper=strict_paper
+        )
+    elif strict_paper:
+        raise InputRangeError("is an option of the bada3 model", field="--strict-paper")
+    else:
+        perf = load_performance(performance, aircraft, bada_dir)
     c = perf.coefficients
     mass = c.reference_mass if mass_kg is None else mass_kg
     _check(tas_kt > 0, "--tas-kt", f"must be positive, got {tas_kt:g}")

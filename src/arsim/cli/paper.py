@@ -14,7 +14,7 @@ from rich.table import Table
 
 from arsim.atomic import atomic_write, atomic_write_bytes
 from arsim.errors import ArsimUserError
-from arsim.performance import load_coefficients
+from arsim.performance import load_performance
 
 
 def _spacings(text: str) -> tuple[float, ...]:
@@ -34,6 +34,9 @@ def paper(
         "arsim-paper"
     ),
     aircraft: Annotated[str, typer.Option(help="ICAO aircraft designator.")] = "A320",
+    performance: Annotated[
+        str, typer.Option(help="Performance model: bada3 or openap (open data, no licence).")
+    ] = "bada3",
     bada_dir: Annotated[
         Path | None,
         typer.Option(help="Directory of your BADA 3 files [default: pyBADA's demo data]."),
@@ -63,9 +66,13 @@ def paper(
         raise ArsimUserError(f"must be 0 (all cores) or more, got {jobs}", field="--jobs")
     if out.exists() and not out.is_dir():
         raise ArsimUserError(f"{out} exists and is not a directory", field="--out")
-    load_coefficients(aircraft, bada_dir)  # a bad aircraft or directory fails here, at once
+    load_performance(performance, aircraft, bada_dir)  # a bad model, aircraft or directory
     study = PaperStudy(
-        spacings=ts, max_aircraft_to_gap=max_aircraft_to_gap, aircraft=aircraft, bada_dir=bada_dir
+        spacings=ts,
+        max_aircraft_to_gap=max_aircraft_to_gap,
+        aircraft=aircraft,
+        performance=performance,
+        bada_dir=bada_dir,
     )
     err = Console(stderr=True)
     start = time.perf_counter()

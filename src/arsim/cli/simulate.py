@@ -30,6 +30,9 @@ def simulate(
         str, typer.Option(help="conventional, ars, or none (the nominal flow).")
     ] = "conventional",
     aircraft: Annotated[str, typer.Option(help="ICAO aircraft designator.")] = "A320",
+    performance: Annotated[
+        str, typer.Option(help="Performance model: bada3 or openap (open data, no licence).")
+    ] = "bada3",
     bada_dir: Annotated[
         Path | None,
         typer.Option(help="Directory of your BADA 3 files [default: pyBADA's demo data]."),
@@ -63,6 +66,7 @@ def simulate(
         aircraft_to_gap=aircraft_to_gap,
         missed_approach=policy_name,
         aircraft=aircraft,
+        performance=performance,
         bada_dir=bada_dir,
         dt_s=dt_s,
         mass_kg=mass_kg,

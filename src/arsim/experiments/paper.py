@@ -40,6 +40,7 @@ class PaperStudy:
     spacings: tuple[float, ...] = (60.0, 90.0, 120.0, 150.0, 180.0)
     max_aircraft_to_gap: int = 8
     aircraft: str = "A320"
+    performance: str = "bada3"
     bada_dir: Path | None = None
     procedure: str = "lemg-rwy13"
     dt_s: float = 1.0
@@ -54,7 +55,7 @@ class PaperStudy:
         return Scenario(
             procedure=self.procedure, spacing_s=spacing_s, aircraft_to_gap=k,
             missed_approach=missed_approach, aircraft=self.aircraft,  # type: ignore[arg-type]
-            bada_dir=self.bada_dir, dt_s=self.dt_s, t1_s=self.t1_s,
+            performance=self.performance, bada_dir=self.bada_dir, dt_s=self.dt_s, t1_s=self.t1_s,
         )  # fmt: skip
 
     def simulate(

@@ -34,7 +34,7 @@ from arsim.flight.guidance import (
     project,
 )
 from arsim.flight.routes import RouteTable
-from arsim.performance import Bada3Performance
+from arsim.performance import PerformanceModel
 from arsim.units import FPM, G0
 
 FloatArray = npt.NDArray[np.float64]
@@ -63,7 +63,7 @@ class Fleet:
     """All aircraft of a simulation, active or not, as arrays of length n."""
 
     n: int
-    performance: Bada3Performance
+    performance: PerformanceModel
     routes: RouteTable
     limits: FlightLimits = field(default_factory=FlightLimits)
     gains: GuidanceGains = field(default_factory=GuidanceGains)

@@ -6,13 +6,18 @@ A leaf of arsim: it knows the atmosphere and the aircraft, nothing of waypoints 
 from arsim.performance.bada3 import CONFIG_NAMES, Bada3Performance
 from arsim.performance.bada3_data import Bada3Coefficients, load_coefficients
 from arsim.performance.fuel import CO2_PER_FUEL, co2_from_fuel, integrate_fuel
+from arsim.performance.model import MODELS, AircraftData, PerformanceModel, load_performance
 
 __all__ = [
     "CO2_PER_FUEL",
     "CONFIG_NAMES",
+    "MODELS",
+    "AircraftData",
     "Bada3Coefficients",
     "Bada3Performance",
+    "PerformanceModel",
     "co2_from_fuel",
     "integrate_fuel",
     "load_coefficients",
+    "load_performance",
 ]

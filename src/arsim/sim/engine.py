@@ -28,7 +28,7 @@ from arsim.atc.missed_approach import (
 from arsim.errors import ArsimUserError
 from arsim.flight import Fleet, FlightLimits, RouteTable
 from arsim.paths import ReferenceTrajectory
-from arsim.performance import Bada3Performance
+from arsim.performance import PerformanceModel, load_performance
 from arsim.sim.records import RecordBuffer
 from arsim.sim.scenario import Scenario
 from arsim.sim.traffic import ArrivalFlow, arrival_flow
@@ -59,7 +59,7 @@ class SimulationResult:
 
     scenario: Scenario
     procedure: Procedure
-    performance: Bada3Performance
+    performance: PerformanceModel
     flow: ArrivalFlow
     records: RecordBuffer
     events: list[Event]
@@ -82,13 +82,13 @@ class Simulation:
         scenario: Scenario,
         *,
         procedure: Procedure | None = None,
-        performance: Bada3Performance | None = None,
+        performance: PerformanceModel | None = None,
         policy: MissedApproachPolicy | None = None,
         limits: FlightLimits | None = None,
     ):
         self.scenario = sc = scenario
         self.procedure = procedure or load_procedure(sc.procedure)
-        self.performance = performance or Bada3Performance.load(sc.aircraft, sc.bada_dir)
+        self.performance = performance or load_performance(sc.performance, sc.aircraft, sc.bada_dir)
         c = self.performance.coefficients
         self.mass = c.reference_mass if sc.mass_kg is None else sc.mass_kg
         if not c.min_mass <= self.mass <= c.max_mass:

@@ -28,6 +28,8 @@ class Scenario:
     aircraft_to_gap: int = 4
     missed_approach: MissedApproachName = "conventional"
     aircraft: str = "A320"
+    performance: str = "bada3"
+    """Performance model: ``bada3`` (default) or ``openap``."""
     bada_dir: Path | None = None
     dt_s: float = 1.0
     missed_index: int = 2
@@ -57,6 +59,10 @@ class Scenario:
             raise InputRangeError(
                 f"must be conventional, ars or none, got {self.missed_approach!r}",
                 field="--missed-approach",
+            )
+        if self.performance not in ("bada3", "openap"):
+            raise InputRangeError(
+                f"must be bada3 or openap, got {self.performance!r}", field="--performance"
             )
         if self.missed_index < 0 or self.after_gap < 1:
             raise InputRangeError("needs missed_index >= 0 and after_gap >= 1", field="scenario")

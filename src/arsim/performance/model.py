@@ -1,0 +1,98 @@
+"""What the simulator asks of a performance model: the interface BADA 3 and OpenAP share.
+
+SI in and out, arrays broadcast. The flyable aircraft and the engine use only these
+names, so a model is chosen by name (:func:`load_performance`) and nothing above the
+performance layer knows which one runs.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Literal, Protocol
+
+import numpy.typing as npt
+
+from arsim.errors import InputRangeError
+
+FloatArray = npt.NDArray
+PerformanceName = Literal["bada3", "openap"]
+MODELS = ("bada3", "openap")
+
+
+class AircraftData(Protocol):
+    """The aircraft a model describes: its name, data source and mass envelope (kg)."""
+
+    @property
+    def aircraft(self) -> str: ...
+    @property
+    def model(self) -> str: ...
+    @property
+    def source(self) -> str: ...
+    @property
+    def wing_area(self) -> float: ...
+    @property
+    def reference_mass(self) -> float: ...
+    @property
+    def min_mass(self) -> float: ...
+    @property
+    def max_mass(self) -> float: ...
+    @property
+    def max_alt_ft(self) -> float: ...
+    @property
+    def is_demo(self) -> bool: ...
+
+    def describe_source(self) -> str: ...
+
+
+class PerformanceModel(Protocol):
+    """Thrust (N) required by the total-energy model and the fuel flow (kg/s) it burns."""
+
+    @property
+    def coefficients(self) -> AircraftData: ...
+
+    @property
+    def aircraft(self) -> str: ...
+
+    def configuration(self, alt_rate: npt.ArrayLike) -> npt.NDArray: ...
+
+    def thrust(
+        self,
+        tas: npt.ArrayLike,
+        tas_rate: npt.ArrayLike,
+        gamma: npt.ArrayLike,
+        alt: npt.ArrayLike,
+        alt_rate: npt.ArrayLike,
+        mass: npt.ArrayLike,
+        bank: npt.ArrayLike = 0.0,
+        delta_temp: npt.ArrayLike = 0.0,
+        *,
+        density: npt.ArrayLike | None = None,
+    ) -> FloatArray: ...
+
+    def max_climb_thrust(
+        self, alt: npt.ArrayLike, tas: npt.ArrayLike, delta_temp: npt.ArrayLike = 0.0
+    ) -> FloatArray: ...
+
+    def fuel_flow(
+        self, tas: npt.ArrayLike, alt: npt.ArrayLike, alt_rate: npt.ArrayLike,
+        thrust: npt.ArrayLike,
+    ) -> FloatArray: ...  # fmt: skip
+
+
+def load_performance(
+    name: str = "bada3", aircraft: str = "A320", bada_dir: str | Path | None = None
+) -> PerformanceModel:
+    """The performance model ``name`` (``bada3`` or ``openap``) of ``aircraft``."""
+    if name == "bada3":
+        from arsim.performance.bada3 import Bada3Performance
+
+        return Bada3Performance.load(aircraft, bada_dir)
+    if name == "openap":
+        if bada_dir is not None:
+            raise InputRangeError("is for BADA 3 files; OpenAP needs none", field="--bada-dir")
+        from arsim.performance.openap_model import OpenapPerformance
+
+        return OpenapPerformance.load(aircraft)
+    raise InputRangeError(
+        f"must be one of {', '.join(MODELS)}, got {name!r}", field="--performance"
+    )

@@ -1,0 +1,183 @@
+"""OpenAP's performance model behind the interface of :class:`Bada3Performance`.
+
+Open data (Sun et al., OpenAP, TU Delft), no licence: the same study can be run without
+BADA. The required thrust is the same total-energy balance as Algorithm 1,
+T = D + m (g h_dot / V + V_dot), with OpenAP's drag polar for the drag; the fuel flow is
+OpenAP's fuel-flow model at that thrust, never below the thrust of an idle descent.
+
+Choices where OpenAP and the paper differ (documented here, not data):
+
+- configuration from the vertical rate as Algorithm 1: clean (CR) in level flight,
+  flaps 10 deg (IC) when climbing at 1 m/s or more, flaps 20 deg (AP) when descending at
+  1 m/s or more, with the landing gear down below 1500 ft;
+- the bank's load factor enters through the lift: OpenAP's polar is called with the
+  effective mass m / cos(bank);
+- reference mass, which OpenAP does not define: midway between the operating empty
+  weight and the maximum landing weight (A320: 54 300 kg).
+
+OpenAP works in kt, ft and ft/min; the conversions are made here, once.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from arsim.errors import InputRangeError
+from arsim.performance.bada3 import AP, CLIMB_RATE, CR, DESCENT_RATE, IC
+from arsim.units import FPM, FT, G0, KT
+
+ArrayLike = npt.ArrayLike
+FloatArray = npt.NDArray[np.float64]
+
+FLAPS_DEG = {IC: 10.0, AP: 20.0}
+GEAR_DOWN_BELOW = 1500.0 * FT
+
+
+@dataclass(frozen=True)
+class OpenapAircraft:
+    """The aircraft as OpenAP describes it (masses kg, wing area m^2)."""
+
+    aircraft: str
+    engine: str
+    wing_area: float
+    reference_mass: float
+    min_mass: float
+    max_mass: float
+    max_alt_ft: float
+    model: str = "openap"
+    source: str = "openap"
+
+    @property
+    def is_demo(self) -> bool:
+        return False
+
+    def describe_source(self) -> str:
+        return f"OpenAP open performance model ({self.aircraft}, {self.engine} engines)"
+
+
+class OpenapPerformance:
+    """Thrust and fuel flow of one aircraft type from OpenAP, SI in and out."""
+
+    def __init__(self, aircraft: str = "A320"):
+        try:
+            from openap import Drag, FuelFlow, Thrust, prop
+        except ImportError:  # pragma: no cover - openap is a dependency
+            raise InputRangeError("needs the openap package", field="--performance") from None
+        code = aircraft.strip().upper()
+        try:
+            data = prop.aircraft(code)
+            self._drag, self._fuel, self._thrust = Drag(code), FuelFlow(code), Thrust(code)
+        except Exception:  # openap raises bare exceptions for an unknown type
+            raise InputRangeError(
+                f"{code} is not an aircraft OpenAP knows", field="--aircraft"
+            ) from None
+        self.coefficients = OpenapAircraft(
+            aircraft=code,
+            engine=str(data.get("engine", {}).get("default", "default")),
+            wing_area=float(data["wing"]["area"]),
+            reference_mass=0.5 * (float(data["oew"]) + float(data["mlw"])),
+            min_mass=float(data["oew"]),
+            max_mass=float(data["mtow"]),
+            max_alt_ft=float(data.get("ceiling", 12000.0)) / FT,
+        )
+
+    @classmethod
+    def load(cls, aircraft: str = "A320") -> OpenapPerformance:
+        return cls(aircraft)
+
+    def __repr__(self) -> str:
+        return f"OpenapPerformance({self.coefficients.aircraft!r})"
+
+    @property
+    def aircraft(self) -> str:
+        return self.coefficients.aircraft
+
+    @staticmethod
+    def configuration(alt_rate: ArrayLike) -> npt.NDArray[np.int8]:
+        """Configuration code from the vertical rate, as Algorithm 1 (CR, IC or AP)."""
+        hdot = np.asarray(alt_rate, dtype=float)
+        return np.where(hdot >= CLIMB_RATE, IC, np.where(hdot <= DESCENT_RATE, AP, CR)).astype(
+            np.int8
+        )
+
+    def drag(
+        self, tas: ArrayLike, alt: ArrayLike, alt_rate: ArrayLike, mass: ArrayLike,
+        bank: ArrayLike = 0.0, delta_temp: ArrayLike = 0.0,
+    ) -> FloatArray:  # fmt: skip
+        """Drag, N, of OpenAP's polar in the configuration of the vertical rate."""
+        v_kt = np.asarray(tas, dtype=float) / KT
+        h = np.asarray(alt, dtype=float)
+        vs = np.asarray(alt_rate, dtype=float)
+        m = np.asarray(mass, dtype=float) / np.cos(bank)
+        v_kt, h, vs, m, dt = np.broadcast_arrays(v_kt, h, vs, m, np.asarray(delta_temp, float))
+        code = self.configuration(vs)
+        out = np.asarray(self._drag.clean(m, v_kt, h / FT, vs / FPM, dT=dt), dtype=float)
+        out = np.array(np.broadcast_to(out, v_kt.shape), dtype=float)
+        for config, flaps in FLAPS_DEG.items():
+            gear_down = (h < GEAR_DOWN_BELOW) if config == AP else np.zeros(h.shape, dtype=bool)
+            for gear in (False, True):
+                sel = (code == config) & (gear_down == gear)
+                if np.any(sel):
+                    out[sel] = self._drag.nonclean(
+                        m[sel],
+                        v_kt[sel],
+                        h[sel] / FT,
+                        flaps,
+                        vs=vs[sel] / FPM,
+                        dT=dt[sel],
+                        landing_gear=gear,
+                    )
+        return out
+
+    def thrust(
+        self,
+        tas: ArrayLike,
+        tas_rate: ArrayLike,
+        gamma: ArrayLike,
+        alt: ArrayLike,
+        alt_rate: ArrayLike,
+        mass: ArrayLike,
+        bank: ArrayLike = 0.0,
+        delta_temp: ArrayLike = 0.0,
+        *,
+        density: ArrayLike | None = None,
+    ) -> FloatArray:
+        """Required thrust T = D + m (g h_dot / V + V_dot), N, with OpenAP's drag.
+
+        ``gamma`` and ``density`` are accepted for the common interface; OpenAP derives
+        both from the vertical rate and the altitude itself.
+        """
+        del gamma, density
+        v = np.asarray(tas, dtype=float)
+        hdot = np.asarray(alt_rate, dtype=float)
+        m = np.asarray(mass, dtype=float)
+        drag = self.drag(v, alt, hdot, m, bank, delta_temp)
+        return drag + m * (G0 * hdot / v + np.asarray(tas_rate, dtype=float))
+
+    def max_climb_thrust(
+        self, alt: ArrayLike, tas: ArrayLike, delta_temp: ArrayLike = 0.0
+    ) -> FloatArray:
+        """OpenAP's climb thrust, N, at a 2000 ft/min climb (its model wants a rate)."""
+        v_kt = np.asarray(tas, dtype=float) / KT
+        h_ft = np.asarray(alt, dtype=float) / FT
+        return np.asarray(self._thrust.climb(v_kt, h_ft, 2000.0, dT=delta_temp), dtype=float)
+
+    def idle_thrust(self, alt: ArrayLike, tas: ArrayLike) -> FloatArray:
+        """OpenAP's idle descent thrust, N."""
+        v_kt = np.asarray(tas, dtype=float) / KT
+        return np.asarray(self._thrust.descent_idle(v_kt, np.asarray(alt, float) / FT), float)
+
+    def minimum_fuel_flow(self, alt: ArrayLike, tas: ArrayLike = 72.0) -> FloatArray:
+        """Fuel flow at idle thrust, kg/s."""
+        return np.asarray(self._fuel.at_thrust(self.idle_thrust(alt, tas)), dtype=float)
+
+    def fuel_flow(
+        self, tas: ArrayLike, alt: ArrayLike, alt_rate: ArrayLike, thrust: ArrayLike
+    ) -> FloatArray:
+        """OpenAP's fuel flow, kg/s, at the thrust, never below an idle descent's."""
+        del alt_rate
+        t = np.maximum(np.asarray(thrust, dtype=float), self.idle_thrust(alt, tas))
+        return np.asarray(self._fuel.at_thrust(t), dtype=float)

@@ -11,7 +11,7 @@ import sys
 
 import typer
 
-from arsim.cli import fuel, paper, procedure, simulate
+from arsim.cli import export, fuel, paper, procedure, simulate
 from arsim.errors import ArsimUserError
 
 app = typer.Typer(
@@ -25,6 +25,7 @@ app.command("fuel")(fuel.fuel)
 app.add_typer(procedure.app, name="procedure")
 app.command("simulate")(simulate.simulate)
 app.command("paper")(paper.paper)
+app.command("export")(export.export)
 
 
 @app.callback()

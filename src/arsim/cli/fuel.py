@@ -22,7 +22,7 @@ def fuel(
     vs_fpm: Annotated[float, typer.Option(help="Vertical speed, ft/min (< 0 descending).")] = 0.0,
     accel_kt_s: Annotated[float, typer.Option(help="Rate of change of TAS, kt/s.")] = 0.0,
     mass_kg: Annotated[
-        float | None, typer.Option(help="Mass, kg [default: the BADA reference mass].")
+        float | None, typer.Option(help="Mass, kg (default: the model's reference mass).")
     ] = None,
     bank_deg: Annotated[float, typer.Option(help="Bank angle, degrees.")] = 0.0,
     isa_offset_k: Annotated[float, typer.Option(help="ISA temperature offset, K.")] = 0.0,
@@ -32,7 +32,7 @@ def fuel(
     ] = "bada3",
     bada_dir: Annotated[
         Path | None,
-        typer.Option(help="Directory of your BADA 3 files [default: pyBADA's demo data]."),
+        typer.Option(help="Directory of your BADA 3 files (default: pyBADA's demo data)."),
     ] = None,
     strict_paper: Annotated[
         bool, typer.Option(help="Algorithm 2 exactly as printed: no idle floor, no Cfcr.")

@@ -39,7 +39,7 @@ def paper(
     ] = "bada3",
     bada_dir: Annotated[
         Path | None,
-        typer.Option(help="Directory of your BADA 3 files [default: pyBADA's demo data]."),
+        typer.Option(help="Directory of your BADA 3 files (default: pyBADA's demo data)."),
     ] = None,
     spacings: Annotated[str, typer.Option(help="Spacings Ts, s, comma separated.")] = (
         "60,90,120,150,180"
@@ -48,7 +48,7 @@ def paper(
         int, typer.Option(help="Largest number k of aircraft between the aborting one and the gap.")
     ] = 8,
     jobs: Annotated[
-        int, typer.Option(help="Processes to run cases on [default: the number of cores].")
+        int, typer.Option(help="Processes to run cases on (default: 0, all cores).")
     ] = 0,
 ) -> None:
     """Conventional against ARS at Málaga RWY 13 for every Ts and k: table, figures, report."""

@@ -35,11 +35,11 @@ def simulate(
     ] = "bada3",
     bada_dir: Annotated[
         Path | None,
-        typer.Option(help="Directory of your BADA 3 files [default: pyBADA's demo data]."),
+        typer.Option(help="Directory of your BADA 3 files (default: pyBADA's demo data)."),
     ] = None,
     dt_s: Annotated[float, typer.Option(help="Time step, s (1 s or a divisor of it).")] = 1.0,
     mass_kg: Annotated[
-        float | None, typer.Option(help="Mass, kg [default: BADA reference mass].")
+        float | None, typer.Option(help="Mass, kg (default: the model's reference mass).")
     ] = None,
     variable_mass: Annotated[
         bool,

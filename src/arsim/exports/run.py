@@ -1,0 +1,195 @@
+"""An ``arsim simulate`` output directory read back for export: summary, table, procedure.
+
+Only a simulate directory (``summary.json`` and ``trajectories.parquet``, written by
+``arsim simulate --out DIR``) can be exported: an ``arsim paper`` directory holds the
+study's tables and figures but no trajectories, and :func:`load_run` says so in one line.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+
+from arsim.airspace import Procedure, Waypoint, load_procedure
+from arsim.errors import ArsimUserError
+
+SUMMARY = "summary.json"
+TRAJECTORIES = "trajectories.parquet"
+GHOST_ID = -1
+"""Aircraft id of the ARS ghost in ``trajectories.parquet``."""
+
+REQUIRED_COLUMNS = (
+    *("aircraft", "t_s", "x_m", "y_m", "lat", "lon", "alt_m"),
+    *("heading_deg", "tas_mps", "phase", "ghost"),
+)
+_PAPER_FILES = ("savings.csv", "report.md")
+
+
+@dataclass(frozen=True)
+class SimulationRun:
+    """One simulate output directory: its summary, its 1 Hz records and its procedure.
+
+    ``trajectories`` is the table as written (SI columns, lat/lon in degrees WGS-84,
+    the ARS ghost as aircraft ``GHOST_ID``), sorted by aircraft then time.
+    """
+
+    directory: Path
+    summary: dict[str, Any]
+    trajectories: pd.DataFrame
+    procedure: Procedure
+
+    @property
+    def missed_aircraft(self) -> int | None:
+        """Id of the aircraft that aborts its landing, None for the nominal flow."""
+        value = self.summary.get("missed_aircraft")
+        return None if value is None else int(value)
+
+    @property
+    def missed_approach(self) -> str:
+        """``conventional``, ``ars`` or ``none``."""
+        return str(self.summary.get("missed_approach", "none"))
+
+    def aircraft_ids(self) -> list[int]:
+        """Ids of the aircraft in the table (the ghost included), ascending."""
+        return sorted(int(i) for i in self.trajectories["aircraft"].unique())
+
+    def track(self, aircraft: int) -> pd.DataFrame:
+        """The records of one aircraft in time order."""
+        df = self.trajectories
+        return df[df["aircraft"] == aircraft].sort_values("t_s", kind="stable")
+
+    def ars_waypoints(self) -> list[Waypoint]:
+        """The three ARS auxiliary waypoints (lat/lon filled), empty without reinjection."""
+        rein = self.summary.get("reinjection")
+        if not rein:
+            return []
+        out = []
+        for w in rein.get("waypoints", []):
+            lat, lon = self.procedure.frame.to_geodetic(float(w["x_m"]), float(w["y_m"]))
+            out.append(
+                Waypoint(
+                    str(w["name"]),
+                    float(w["x_m"]),
+                    float(w["y_m"]),
+                    float(w["alt_m"]),
+                    float(w["speed_mps"]),
+                    float(lat),
+                    float(lon),
+                )
+            )
+        return out
+
+    def clearance(self) -> list[Waypoint]:
+        """The waypoints the aborting aircraft is cleared to fly at the missed approach.
+
+        Names come from ``summary.json``; positions from the ARS waypoints of the run, the
+        procedure's fixes, its MAPt and the computed points of its conventional missed
+        approach (climb-out end, holding circuit).
+        """
+        names = self.summary.get("clearance") or []
+        known: dict[str, Waypoint] = {}
+        for w in [
+            *self.procedure.waypoints.values(),
+            self.procedure.mapt,
+            *self.procedure.conventional_missed_approach(),
+            *self.ars_waypoints(),
+        ]:
+            lat, lon = self.procedure.frame.to_geodetic(w.x, w.y)
+            known[w.name] = Waypoint(w.name, w.x, w.y, w.z, w.speed, float(lat), float(lon))
+        missing = [n for n in names if n not in known]
+        if missing:
+            raise ArsimUserError(
+                f"names waypoint(s) {', '.join(missing)} that procedure "
+                f"{self.procedure.name} does not define",
+                source=str(self.directory / SUMMARY),
+                field="clearance",
+            )
+        return [known[n] for n in names]
+
+    def procedure_fixes(self) -> list[tuple[Waypoint, str]]:
+        """The procedure's named fixes and its MAPt, each with its kind.
+
+        Kinds: ``approach``, ``threshold``, ``runway_end``, ``holding_fix``, ``fix`` (any
+        other named waypoint) and ``mapt``.
+        """
+        p = self.procedure
+        approach = {w.name for w in p.approach}
+        out = []
+        for name, w in p.waypoints.items():
+            if name == p.runway.threshold.name:
+                kind = "threshold"
+            elif name == p.runway.end.name:
+                kind = "runway_end"
+            elif name == p.holding.fix.name:
+                kind = "holding_fix"
+            elif name in approach:
+                kind = "approach"
+            else:
+                kind = "fix"
+            out.append((w, kind))
+        out.append((p.mapt, "mapt"))
+        return out
+
+
+def load_run(directory: Path) -> SimulationRun:
+    """Read an ``arsim simulate --out`` directory; an unusable one raises ArsimUserError."""
+    directory = Path(directory)
+    where = str(directory)
+    if not directory.exists():
+        raise ArsimUserError("no such directory", source=where)
+    if not directory.is_dir():
+        raise ArsimUserError(
+            "is not a directory (give an arsim simulate output directory)", source=where
+        )
+    summary_path = directory / SUMMARY
+    table_path = directory / TRAJECTORIES
+    if not summary_path.is_file() or not table_path.is_file():
+        if any((directory / name).is_file() for name in _PAPER_FILES):
+            raise ArsimUserError(
+                "is an arsim paper directory, which holds no trajectories; export reads "
+                "the directory of one run: arsim simulate --out DIR, then arsim export DIR",
+                source=where,
+            )
+        missing = [n for n in (SUMMARY, TRAJECTORIES) if not (directory / n).is_file()]
+        raise ArsimUserError(
+            f"not an arsim simulate output directory: no {' and no '.join(missing)}",
+            source=where,
+        )
+    summary = _read_summary(summary_path)
+    try:
+        table = pd.read_parquet(table_path)
+    except Exception as exc:  # pyarrow raises several types for a damaged file
+        raise ArsimUserError(
+            f"cannot be read as Parquet: {_first_line(exc)}", source=str(table_path)
+        ) from None
+    absent = [c for c in REQUIRED_COLUMNS if c not in table.columns]
+    if absent:
+        raise ArsimUserError(f"missing column(s) {', '.join(absent)}", source=str(table_path))
+    table = table.sort_values(["aircraft", "t_s"], kind="stable").reset_index(drop=True)
+    procedure = load_procedure(summary["procedure"])
+    return SimulationRun(directory, summary, table, procedure)
+
+
+def _read_summary(path: Path) -> dict[str, Any]:
+    """The JSON summary of a run, with the keys every export needs."""
+    try:
+        summary = json.loads(path.read_text())
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise ArsimUserError(f"cannot be read: {_first_line(exc)}", source=str(path)) from None
+    if not isinstance(summary, dict):
+        raise ArsimUserError("is not a JSON object", source=str(path))
+    for key in ("procedure", "missed_approach", "entry_times_s"):
+        if key not in summary:
+            raise ArsimUserError(
+                "missing (not written by arsim simulate?)", source=str(path), field=key
+            )
+    return summary
+
+
+def _first_line(exc: BaseException) -> str:
+    return re.split(r"[\r\n]", str(exc).strip() or type(exc).__name__)[0]

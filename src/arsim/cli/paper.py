@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import os
 import time
 from pathlib import Path
@@ -118,13 +119,12 @@ def paper(
     for col in ("Ts (s)", "k", "ARS", "time saving", "fuel saving", "fuel saved (kg)"):
         summary.add_column(col, justify="right")
     for r in table.itertuples():
-        pct = lambda v: "-" if v != v else f"{100 * v:.0f} %"  # noqa: E731 (NaN check)
         summary.add_row(
             f"{r.spacing_s:g}",
             str(r.aircraft_to_gap),
             "yes" if r.ars_feasible else "no",
-            pct(r.time_saving),
-            pct(r.fuel_saving),
+            _pct(r.time_saving),
+            _pct(r.fuel_saving),
             "-" if r.fuel_saved_kg != r.fuel_saved_kg else f"{r.fuel_saved_kg:.0f}",
         )
     con.print(summary)
@@ -132,3 +132,8 @@ def paper(
         mark = {True: "agrees", False: "differs", None: "not comparable"}[claim["agrees"]]
         con.print(f"{claim['claim']}: paper {claim['paper']}, arsim {claim['arsim']} ({mark})")
     con.print(f"wrote {len(written)} files to {out} in {wall:.0f} s; see {out / 'report.md'}")
+
+
+def _pct(fraction: float) -> str:
+    """A fraction as a whole percentage; NaN (ARS not feasible) as '-'."""
+    return "-" if math.isnan(fraction) else f"{100 * fraction:.0f} %"

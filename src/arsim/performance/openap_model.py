@@ -62,10 +62,8 @@ class OpenapPerformance:
     """Thrust and fuel flow of one aircraft type from OpenAP, SI in and out."""
 
     def __init__(self, aircraft: str = "A320"):
-        try:
-            from openap import Drag, FuelFlow, Thrust, prop
-        except ImportError:  # pragma: no cover - openap is a dependency
-            raise InputRangeError("needs the openap package", field="--performance") from None
+        from openap import Drag, FuelFlow, Thrust, prop
+
         code = aircraft.strip().upper()
         try:
             data = prop.aircraft(code)

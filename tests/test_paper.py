@@ -129,3 +129,14 @@ def test_report_states_the_measured_example(paper_dir: Path) -> None:
     saved = table[(table.spacing_s == 90) & (table.aircraft_to_gap == 4)].fuel_saved_kg.iloc[0]
     assert f"{saved:.0f} kg" in (paper_dir / "report.md").read_text()
     assert math.isfinite(saved)
+
+
+def test_html_report_of_the_study(paper_dir: Path) -> None:
+    with pytest.raises(SystemExit) as stop:
+        main(["report", str(paper_dir), "-o", str(paper_dir / "study.html")])
+    assert stop.value.code in (0, None)
+    page = (paper_dir / "study.html").read_text()
+    # two savings charts, then a top and a 3D view for each of the example's two runs
+    assert page.count('class="plotly-graph-div"') == 6
+    assert "data:image/png;base64," in page  # the instant comparison, embedded
+    assert (paper_dir / "example-ars" / "summary.json").is_file()

@@ -11,7 +11,7 @@ import sys
 
 import typer
 
-from arsim.cli import export, fuel, paper, procedure, simulate
+from arsim.cli import export, fuel, paper, procedure, report, simulate
 from arsim.errors import ArsimUserError
 
 app = typer.Typer(
@@ -26,6 +26,7 @@ app.add_typer(procedure.app, name="procedure")
 app.command("simulate")(simulate.simulate)
 app.command("paper")(paper.paper)
 app.command("export")(export.export)
+app.command("report")(report.report)
 
 
 @app.callback()

@@ -16,6 +16,7 @@ from rich.table import Table
 from arsim.atomic import atomic_write, atomic_write_bytes
 from arsim.errors import ArsimUserError
 from arsim.performance import load_performance
+from arsim.sim import write_outputs
 
 
 def _spacings(text: str) -> tuple[float, ...]:
@@ -107,6 +108,10 @@ def paper(
     }
     for name, fig in figs.items():
         written += figures.save(fig, out / name)
+    for name, run in (("conventional", example.conventional), ("ars", example.ars)):
+        run_dir = out / f"example-{name}"
+        write_outputs(run, run_dir)
+        written += [run_dir / "trajectories.parquet", run_dir / "summary.json"]
     text = report(study, table, example, wall)
     atomic_write_bytes(out / "report.md", text.encode())
     written.append(out / "report.md")

@@ -159,5 +159,9 @@ def report(study: PaperStudy, table: pd.DataFrame, example: Example, wall_s: flo
         "",
         "![Conventional missed approach](conventional_top.png) ![ARS](ars_top.png)",
         "",
+        "The worked example's two runs are in `example-conventional/` and `example-ars/` "
+        "(the records and summary of `arsim simulate`: `arsim export` and `arsim report` "
+        "read them).",
+        "",
     ]
     return "\n".join(lines)

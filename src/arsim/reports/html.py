@@ -1,0 +1,234 @@
+"""One self-contained HTML page of a run or of the paper study, for people who run no Python.
+
+The page carries plotly's JavaScript inline (no network needed to open it), the savings
+against k as interactive charts, the instant comparison as an embedded image, and an
+interactive top view and 3D view of each maneuver. It reads what ``arsim paper`` or
+``arsim simulate`` wrote; it computes nothing new.
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+
+from arsim.errors import ArsimUserError
+from arsim.exports.run import GHOST_ID, SimulationRun, load_run
+
+COLORS = {"conventional": "#d62728", "ars": "#1f77b4"}
+
+
+def _plotly() -> Any:
+    import plotly.graph_objects as go
+
+    return go
+
+
+def maneuver_figures(run: SimulationRun) -> tuple[Any, Any]:
+    """Top and 3D views (km, km, m) of the aborting aircraft, the ghost, the ARS waypoints."""
+    go = _plotly()
+    df, p = run.trajectories, run.procedure
+    approach = p.approach_from(p.entry.name, include_mapt=True)
+    top, d3 = go.Figure(), go.Figure()
+    ax = [w.x / 1e3 for w in approach]
+    ay = [w.y / 1e3 for w in approach]
+    az = [w.z for w in approach]
+    names = [w.name for w in approach]
+    top.add_trace(
+        go.Scatter(
+            x=ax,
+            y=ay,
+            mode="lines+markers+text",
+            text=names,
+            textposition="top right",
+            name="approach",
+            line={"color": "#888"},
+        )
+    )
+    d3.add_trace(
+        go.Scatter3d(
+            x=ax,
+            y=ay,
+            z=az,
+            mode="lines+markers",
+            text=names,
+            name="approach",
+            line={"color": "#888"},
+        )
+    )
+    missed = run.missed_aircraft
+    color = COLORS.get(run.missed_approach, "#000")
+    if missed is not None:
+        track = df[df.aircraft == missed]
+        label = f"aircraft {missed} ({run.missed_approach})"
+        top.add_trace(
+            go.Scatter(
+                x=track.x_m / 1e3,
+                y=track.y_m / 1e3,
+                mode="lines",
+                name=label,
+                line={"color": color},
+            )
+        )
+        d3.add_trace(
+            go.Scatter3d(
+                x=track.x_m / 1e3,
+                y=track.y_m / 1e3,
+                z=track.alt_m,
+                mode="lines",
+                name=label,
+                line={"color": color},
+            )
+        )
+    ghost = df[df.aircraft == GHOST_ID]
+    if len(ghost):
+        top.add_trace(
+            go.Scatter(
+                x=ghost.x_m / 1e3,
+                y=ghost.y_m / 1e3,
+                mode="lines",
+                name="ghost",
+                line={"color": "#999", "dash": "dash"},
+            )
+        )
+        d3.add_trace(
+            go.Scatter3d(
+                x=ghost.x_m / 1e3,
+                y=ghost.y_m / 1e3,
+                z=ghost.alt_m,
+                mode="lines",
+                name="ghost",
+                line={"color": "#999"},
+            )
+        )
+    aux = run.ars_waypoints()
+    if aux:
+        top.add_trace(
+            go.Scatter(
+                x=[w.x / 1e3 for w in aux],
+                y=[w.y / 1e3 for w in aux],
+                mode="markers+text",
+                text=[w.name for w in aux],
+                textposition="bottom right",
+                name="ARS waypoints",
+                marker={"color": "green", "size": 10},
+            )
+        )
+        d3.add_trace(
+            go.Scatter3d(
+                x=[w.x / 1e3 for w in aux],
+                y=[w.y / 1e3 for w in aux],
+                z=[w.z for w in aux],
+                mode="markers",
+                name="ARS waypoints",
+                marker={"color": "green", "size": 5},
+            )
+        )
+    top.update_layout(
+        title=f"{p.name}: {run.missed_approach} missed approach (top view)",
+        xaxis_title="x east (km)",
+        yaxis_title="y north (km)",
+        yaxis={"scaleanchor": "x"},
+        height=650,
+    )
+    d3.update_layout(
+        title="3D view",
+        height=650,
+        scene={
+            "xaxis_title": "x east (km)",
+            "yaxis_title": "y north (km)",
+            "zaxis_title": "altitude (m)",
+        },
+    )
+    return top, d3
+
+
+def savings_figures(table: pd.DataFrame) -> list[Any]:
+    """Time and fuel savings (%) against k, one line per Ts (feasible cases)."""
+    go = _plotly()
+    figs = []
+    for column, title in (("time_saving", "Time savings"), ("fuel_saving", "Fuel savings")):
+        fig = go.Figure()
+        for ts, rows in table.groupby("spacing_s"):
+            ok = rows[rows.ars_feasible.astype(bool)]
+            fig.add_trace(
+                go.Scatter(
+                    x=ok.aircraft_to_gap,
+                    y=100 * ok[column],
+                    mode="lines+markers",
+                    name=f"Ts = {ts:g} s",
+                )
+            )
+        fig.update_layout(
+            title=f"{title} of ARS (% of the conventional)",
+            xaxis_title="aircraft to the gap (k)",
+            yaxis_title="%",
+            yaxis={"range": [0, 100]},
+            height=450,
+        )
+        figs.append(fig)
+    return figs
+
+
+def build_report(directory: Path) -> str:
+    """The HTML page of an ``arsim paper`` or ``arsim simulate`` output directory."""
+    directory = Path(directory)
+    if not directory.is_dir():
+        raise ArsimUserError(f"{directory} is not a directory", field="DIR")
+    sections: list[str] = []
+    table_path = directory / "savings.csv"
+    if table_path.is_file():
+        runs = [
+            load_run(directory / f"example-{n}")
+            for n in ("conventional", "ars")
+            if (directory / f"example-{n}").is_dir()
+        ]
+        table = pd.read_csv(table_path)
+        sections += [_div(f, f"savings-{i}") for i, f in enumerate(savings_figures(table))]
+        image = directory / "instant_comparison.png"
+        if image.is_file():
+            data = base64.b64encode(image.read_bytes()).decode()
+            sections.append(
+                f'<h2>Instant comparison</h2><img alt="instant comparison" '
+                f'style="max-width:100%" src="data:image/png;base64,{data}">'
+            )
+        title = "arsim: the paper's study"
+    else:
+        runs = [load_run(directory)]
+        title = f"arsim: {runs[0].missed_approach} missed approach"
+    for n, run in enumerate(runs):
+        s = run.summary
+        sections.append(
+            f"<h2>{html.escape(run.missed_approach)} missed approach</h2><p>{_facts(s)}</p>"
+        )
+        top, d3 = maneuver_figures(run)
+        sections += [_div(top, f"top-{n}"), _div(d3, f"view3d-{n}")]
+    from plotly.offline import get_plotlyjs
+
+    return (
+        "<!DOCTYPE html><html><head><meta charset='utf-8'>"
+        f"<title>{html.escape(title)}</title><script>{get_plotlyjs()}</script>"
+        "<style>body{font-family:sans-serif;max-width:1100px;margin:auto}</style>"
+        f"</head><body><h1>{html.escape(title)}</h1>{''.join(sections)}</body></html>"
+    )
+
+
+def _div(fig: Any, div_id: str) -> str:
+    return str(fig.to_html(full_html=False, include_plotlyjs=False, div_id=div_id))
+
+
+def _facts(summary: dict[str, Any]) -> str:
+    parts = [
+        f"performance: {summary.get('performance_data', '?')}",
+        f"spacing {summary.get('spacing_s')} s",
+        f"{summary.get('aircraft_to_gap')} aircraft to the gap",
+    ]
+    if summary.get("mapt_to_mapt_s") is not None:
+        parts.append(
+            f"MAPt to MAPt {summary['mapt_to_mapt_s']:.0f} s, "
+            f"{summary['mapt_to_mapt_fuel_kg']:.0f} kg fuel"
+        )
+    return html.escape("; ".join(parts))

@@ -110,6 +110,9 @@ def test_a_copy_of_the_demo_bada_directory_gives_the_same_study(
         (["--max-aircraft-to-gap", "0"], "--max-aircraft-to-gap"),
         (["--aircraft", "ZZZZ"], "--aircraft"),
         (["--bada-dir", "/nonexistent"], "--bada-dir"),
+        (["--performance", "bada3,bada3"], "--performance"),
+        (["--performance", "bada4"], "--performance"),
+        (["--performance", "openap", "--bada-dir", "/tmp"], "--bada-dir"),
     ],
 )
 def test_bad_options_get_one_line_and_no_files(
@@ -140,3 +143,31 @@ def test_html_report_of_the_study(paper_dir: Path) -> None:
     assert page.count('class="plotly-graph-div"') == 6
     assert "data:image/png;base64," in page  # the instant comparison, embedded
     assert (paper_dir / "example-ars" / "summary.json").is_file()
+
+
+def test_both_performance_models_side_by_side(tmp_path: Path) -> None:
+    out = tmp_path / "both"
+    with pytest.raises(SystemExit) as stop:
+        main(
+            [
+                "paper",
+                "--out",
+                str(out),
+                "--performance",
+                "bada3,openap",
+                "--spacings",
+                "150",
+                "--max-aircraft-to-gap",
+                "2",
+                "--jobs",
+                "2",
+            ]
+        )
+    assert stop.value.code in (0, None)
+    table = pd.read_csv(out / "savings.csv")
+    assert sorted(table.performance.unique()) == ["bada3", "openap"]
+    assert len(table) == 2 * 2
+    report = (out / "report.md").read_text()
+    assert "## Performance models side by side" in report
+    assert "| openap |" in report and "OpenAP" not in report.split("## Setup")[0]
+    assert (out / "fuel_savings_openap.png").is_file()

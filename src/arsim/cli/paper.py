@@ -5,17 +5,26 @@ from __future__ import annotations
 import math
 import os
 import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import Annotated
 
+import pandas as pd
 import typer
 from rich.console import Console
-from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+from rich.progress import (
+    BarColumn,
+    MofNCompleteColumn,
+    Progress,
+    TaskID,
+    TextColumn,
+    TimeElapsedColumn,
+)
 from rich.table import Table
 
 from arsim.atomic import atomic_write, atomic_write_bytes
 from arsim.errors import ArsimUserError
-from arsim.performance import load_performance
+from arsim.performance import MODELS, load_performance
 from arsim.sim import write_outputs
 
 
@@ -37,7 +46,8 @@ def paper(
     ),
     aircraft: Annotated[str, typer.Option(help="ICAO aircraft designator.")] = "A320",
     performance: Annotated[
-        str, typer.Option(help="Performance model: bada3 or openap (open data, no licence).")
+        str,
+        typer.Option(help="Performance model(s): bada3, openap, or bada3,openap side by side."),
     ] = "bada3",
     bada_dir: Annotated[
         Path | None,
@@ -68,35 +78,45 @@ def paper(
         raise ArsimUserError(f"must be 0 (all cores) or more, got {jobs}", field="--jobs")
     if out.exists() and not out.is_dir():
         raise ArsimUserError(f"{out} exists and is not a directory", field="--out")
-    load_performance(performance, aircraft, bada_dir)  # a bad model, aircraft or directory
-    study = PaperStudy(
-        spacings=ts,
-        max_aircraft_to_gap=max_aircraft_to_gap,
-        aircraft=aircraft,
-        performance=performance,
-        bada_dir=bada_dir,
-    )
+    models = _models(performance)
+    if bada_dir is not None and "bada3" not in models:
+        raise ArsimUserError("is for BADA 3 files; OpenAP needs none", field="--bada-dir")
+    for model in models:  # a bad model, aircraft or directory fails here, at once
+        load_performance(model, aircraft, bada_dir if model == "bada3" else None)
     err = Console(stderr=True)
+    results = {}
     start = time.perf_counter()
-    with Progress(
-        TextColumn("arsim paper"),
-        BarColumn(),
-        MofNCompleteColumn(),
-        TextColumn("runs"),
-        TimeElapsedColumn(),
-        console=err,
-        transient=True,
-    ) as bar:
-        task = bar.add_task("runs", total=len(ts) * (max_aircraft_to_gap + 1))
-        table, example = run_study(
-            study,
-            jobs=jobs or os.cpu_count() or 1,
-            progress=lambda done, total: bar.update(task, completed=done, total=total),
+    for model in models:
+        study = PaperStudy(
+            spacings=ts,
+            max_aircraft_to_gap=max_aircraft_to_gap,
+            aircraft=aircraft,
+            performance=model,
+            bada_dir=bada_dir if model == "bada3" else None,
         )
+        with Progress(
+            TextColumn(f"arsim paper ({model})"),
+            BarColumn(),
+            MofNCompleteColumn(),
+            TextColumn("runs"),
+            TimeElapsedColumn(),
+            console=err,
+            transient=True,
+        ) as bar:
+            task = bar.add_task("runs", total=len(ts) * (max_aircraft_to_gap + 1))
+            table, example = run_study(
+                study,
+                jobs=jobs or os.cpu_count() or 1,
+                progress=_updater(bar, task),
+            )
+        results[model] = (study, table.assign(performance=model), example)
     wall = time.perf_counter() - start
+    study, table, example = results[models[0]]
+    others = {m: results[m][1] for m in models[1:]}
 
     out.mkdir(parents=True, exist_ok=True)
-    atomic_write(out / "savings.csv", lambda fh: table.to_csv(fh, index=False))
+    everything = pd.concat([results[m][1] for m in models], ignore_index=True)
+    atomic_write(out / "savings.csv", lambda fh: everything.to_csv(fh, index=False))
     written = [out / "savings.csv"]
     figs = {
         "instant_comparison": figures.instant_comparison(example.conventional, example.ars),
@@ -106,13 +126,16 @@ def paper(
         "conventional_top": maneuver_figure(example.conventional),
         "ars_top": maneuver_figure(example.ars),
     }
+    for model, other in others.items():
+        figs[f"time_savings_{model}"] = figures.savings(other, "time_saving", "Time savings")
+        figs[f"fuel_savings_{model}"] = figures.savings(other, "fuel_saving", "Fuel savings")
     for name, fig in figs.items():
         written += figures.save(fig, out / name)
     for name, run in (("conventional", example.conventional), ("ars", example.ars)):
         run_dir = out / f"example-{name}"
         write_outputs(run, run_dir)
         written += [run_dir / "trajectories.parquet", run_dir / "summary.json"]
-    text = report(study, table, example, wall)
+    text = report(study, table, example, wall, others)
     atomic_write_bytes(out / "report.md", text.encode())
     written.append(out / "report.md")
 
@@ -142,3 +165,18 @@ def paper(
 def _pct(fraction: float) -> str:
     """A fraction as a whole percentage; NaN (ARS not feasible) as '-'."""
     return "-" if math.isnan(fraction) else f"{100 * fraction:.0f} %"
+
+
+def _models(text: str) -> list[str]:
+    models = [m.strip() for m in text.split(",") if m.strip()]
+    if not models or any(m not in MODELS for m in models) or len(set(models)) < len(models):
+        raise ArsimUserError(
+            f"must be {', '.join(MODELS)} or several of them comma separated, got {text!r}",
+            field="--performance",
+        )
+    return models
+
+
+def _updater(bar: Progress, task: TaskID) -> Callable[[int, int], None]:
+    """A progress callback that moves ``task`` of ``bar``."""
+    return lambda done, total: bar.update(task, completed=done, total=total)

@@ -98,8 +98,37 @@ def _reasons(table: pd.DataFrame) -> list[str]:
     return out
 
 
-def report(study: PaperStudy, table: pd.DataFrame, example: Example, wall_s: float) -> str:
-    """The whole report.md."""
+def side_by_side(tables: dict[str, pd.DataFrame]) -> list[str]:
+    """Markdown table: the same study with each performance model."""
+    lines = [
+        "| performance model | conventional fuel (kg) | ARS feasible | fuel savings "
+        "| fuel saved, Ts = 90 s, k = 4 |",
+        "|---|---:|---:|---:|---:|",
+    ]
+    for model, t in tables.items():
+        ok = t[t.ars_feasible]
+        ex = t[(t.spacing_s == EXAMPLE[0]) & (t.aircraft_to_gap == EXAMPLE[1]) & t.ars_feasible]
+        savings = (
+            f"{100 * ok.fuel_saving.min():.0f}-{100 * ok.fuel_saving.max():.0f} %"
+            if len(ok)
+            else "-"
+        )
+        saved = f"{ex.fuel_saved_kg.iloc[0]:.0f} kg" if len(ex) else "-"
+        lines.append(
+            f"| {model} | {t.conventional_fuel_kg.iloc[0]:.0f} | {len(ok)} of {len(t)} "
+            f"| {savings} | {saved} |"
+        )
+    return lines
+
+
+def report(
+    study: PaperStudy,
+    table: pd.DataFrame,
+    example: Example,
+    wall_s: float,
+    others: dict[str, pd.DataFrame] | None = None,
+) -> str:
+    """The whole report.md; ``others``: the same study with other performance models."""
     perf = example.ars.performance
     c = perf.coefficients
     ars = study.ars
@@ -149,6 +178,20 @@ def report(study: PaperStudy, table: pd.DataFrame, example: Example, wall_s: flo
         "",
         *_reasons(table),
         "",
+        *(
+            [
+                "## Performance models side by side",
+                "",
+                *side_by_side({study.performance: table, **others}),
+                "",
+                "The savings figures of the other models: "
+                + ", ".join(f"`fuel_savings_{m}.png`" for m in others)
+                + ".",
+                "",
+            ]
+            if others
+            else []
+        ),
         "## Savings",
         "",
         markdown_table(table),

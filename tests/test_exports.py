@@ -19,7 +19,7 @@ from shapely.geometry import shape
 
 from arsim.cli import main
 from arsim.exports import FORMATS, export, load_run
-from arsim.exports.bluesky import callsign, timestamp, waypoint_name
+from arsim.exports.bluesky import callsign, timestamp, to_scn, waypoint_name
 
 TOLSU_PUBLISHED = (37.134167, -4.470833)
 """TOLSU's published position (lat, lon; shared/reference/lemg-rwy13.md)."""
@@ -360,3 +360,50 @@ def test_failure_while_writing_leaves_no_file(
     with pytest.raises(RuntimeError):
         export(run_dir, "kml", tmp_path / "out.kml")
     assert list(tmp_path.iterdir()) == []
+
+
+BLUESKY_RUN = """
+import sys, time
+import bluesky as bs
+from bluesky import stack
+bs.init(mode="sim", detached=True)
+echoes = []
+send = bs.net.send
+def capture(topic, data=None, *args, **kwargs):
+    if topic in ("ECHO", b"ECHO"):
+        echoes.append(str(data.get("text") if isinstance(data, dict) else data))
+    return send(topic, data, *args, **kwargs)
+bs.net.send = capture
+stack.stack("IC " + sys.argv[1])
+stack.stack("OP")
+most, start = 0, time.time()
+while bs.sim.simt < 600 and time.time() - start < 120:
+    bs.sim.step()
+    most = max(most, bs.traf.ntraf)
+print("AIRCRAFT", most)
+for line in echoes:
+    print("ECHO", line)
+"""
+
+
+def test_the_scenario_loads_in_bluesky(run_dir: Path, tmp_path: Path) -> None:
+    pytest.importorskip("bluesky", reason="bluesky-simulator is not installed")
+    import subprocess
+    import sys
+
+    scn = tmp_path / "replay.scn"
+    scn.write_text(to_scn(load_run(run_dir)))
+    # BlueSky keeps global state: run it in its own process, bounded in time.
+    done = subprocess.run(
+        [sys.executable, "-c", BLUESKY_RUN, str(scn)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+        cwd=tmp_path,
+    )
+    assert done.returncode == 0, done.stderr[-2000:]
+    lines = done.stdout.splitlines()
+    aircraft = int(next(line for line in lines if line.startswith("AIRCRAFT")).split()[1])
+    echoes = [line[5:] for line in lines if line.startswith("ECHO ")]
+    assert aircraft >= 5  # the flow entered within the first 10 minutes
+    assert [e for e in echoes if not e.startswith("IC: Opened")] == []  # no complaint

@@ -39,7 +39,7 @@ def fuel(
     ] = False,
     as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object.")] = False,
 ) -> None:
-    """Thrust and fuel flow of one flight state from the BADA 3 total-energy model."""
+    """Thrust and fuel flow of one flight state (BADA 3 total-energy model, or OpenAP)."""
     if performance == "bada3":
         perf: PerformanceModel = Bada3Performance.load(
             aircraft, bada_dir, strict_paper=strict_paper

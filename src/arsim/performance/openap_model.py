@@ -26,7 +26,7 @@ import numpy as np
 import numpy.typing as npt
 
 from arsim.errors import InputRangeError
-from arsim.performance.bada3 import AP, CLIMB_RATE, CR, DESCENT_RATE, IC
+from arsim.performance.bada3 import AP, IC, Bada3Performance
 from arsim.units import FPM, FT, G0, KT
 
 ArrayLike = npt.ArrayLike
@@ -93,13 +93,8 @@ class OpenapPerformance:
     def aircraft(self) -> str:
         return self.coefficients.aircraft
 
-    @staticmethod
-    def configuration(alt_rate: ArrayLike) -> npt.NDArray[np.int8]:
-        """Configuration code from the vertical rate, as Algorithm 1 (CR, IC or AP)."""
-        hdot = np.asarray(alt_rate, dtype=float)
-        return np.where(hdot >= CLIMB_RATE, IC, np.where(hdot <= DESCENT_RATE, AP, CR)).astype(
-            np.int8
-        )
+    configuration = staticmethod(Bada3Performance.configuration)
+    """Configuration code from the vertical rate, as Algorithm 1 (CR, IC or AP)."""
 
     def drag(
         self, tas: ArrayLike, alt: ArrayLike, alt_rate: ArrayLike, mass: ArrayLike,

@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import json
 import math
-from pathlib import Path
 from typing import Annotated
 
 import typer
 from rich.console import Console
 from rich.table import Table
 
+from arsim.cli import options
 from arsim.errors import InputRangeError
 from arsim.performance import CONFIG_NAMES, Bada3Performance, PerformanceModel, load_performance
 from arsim.units import FPM, FT, KT
@@ -26,14 +26,9 @@ def fuel(
     ] = None,
     bank_deg: Annotated[float, typer.Option(help="Bank angle, degrees.")] = 0.0,
     isa_offset_k: Annotated[float, typer.Option(help="ISA temperature offset, K.")] = 0.0,
-    aircraft: Annotated[str, typer.Option(help="ICAO aircraft designator.")] = "A320",
-    performance: Annotated[
-        str, typer.Option(help="Performance model: bada3 or openap (open data, no licence).")
-    ] = "bada3",
-    bada_dir: Annotated[
-        Path | None,
-        typer.Option(help="Directory of your BADA 3 files (default: pyBADA's demo data)."),
-    ] = None,
+    aircraft: options.Aircraft = "A320",
+    performance: options.Performance = "bada3",
+    bada_dir: options.BadaDir = None,
     strict_paper: Annotated[
         bool, typer.Option(help="Algorithm 2 exactly as printed: no idle floor, no Cfcr.")
     ] = False,

@@ -23,6 +23,7 @@ from rich.progress import (
 from rich.table import Table
 
 from arsim.atomic import atomic_write, atomic_write_bytes
+from arsim.cli import options
 from arsim.errors import ArsimUserError
 from arsim.performance import MODELS, load_performance
 from arsim.sim import write_outputs
@@ -44,15 +45,12 @@ def paper(
     out: Annotated[Path, typer.Option(help="Directory for the table, figures and report.")] = Path(
         "arsim-paper"
     ),
-    aircraft: Annotated[str, typer.Option(help="ICAO aircraft designator.")] = "A320",
+    aircraft: options.Aircraft = "A320",
     performance: Annotated[
         str,
         typer.Option(help="Performance model(s): bada3, openap, or bada3,openap side by side."),
     ] = "bada3",
-    bada_dir: Annotated[
-        Path | None,
-        typer.Option(help="Directory of your BADA 3 files (default: pyBADA's demo data)."),
-    ] = None,
+    bada_dir: options.BadaDir = None,
     spacings: Annotated[str, typer.Option(help="Spacings Ts, s, comma separated.")] = (
         "60,90,120,150,180"
     ),

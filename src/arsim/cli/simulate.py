@@ -9,6 +9,7 @@ import typer
 from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
+from arsim.cli import options
 from arsim.errors import ArsimUserError
 from arsim.sim import Scenario, Simulation, SimulationError, write_outputs
 from arsim.sim.scenario import MissedApproachName
@@ -29,14 +30,9 @@ def simulate(
     missed_approach: Annotated[
         str, typer.Option(help="conventional, ars, or none (the nominal flow).")
     ] = "conventional",
-    aircraft: Annotated[str, typer.Option(help="ICAO aircraft designator.")] = "A320",
-    performance: Annotated[
-        str, typer.Option(help="Performance model: bada3 or openap (open data, no licence).")
-    ] = "bada3",
-    bada_dir: Annotated[
-        Path | None,
-        typer.Option(help="Directory of your BADA 3 files (default: pyBADA's demo data)."),
-    ] = None,
+    aircraft: options.Aircraft = "A320",
+    performance: options.Performance = "bada3",
+    bada_dir: options.BadaDir = None,
     dt_s: Annotated[float, typer.Option(help="Time step, s (1 s or a divisor of it).")] = 1.0,
     mass_kg: Annotated[
         float | None, typer.Option(help="Mass, kg (default: the model's reference mass).")

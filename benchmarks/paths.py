@@ -5,36 +5,16 @@ Run: ``python benchmarks/paths.py``. Figures depend on the machine; nothing is a
 
 from __future__ import annotations
 
-import time
-from collections.abc import Callable
-
 import numpy as np
 
-from arsim.airspace.waypoint import Waypoint
+from arsim.airspace import load_procedure
 from arsim.paths import ReferenceTrajectory, path_to_point, shortest_path
+from timing import best_of
 
-# The paper's Malaga RWY 13 approach, LOJAS y corrected to 57950.47 m (see the tests).
-MALAGA = [
-    Waypoint("LOJAS", 32115.94, 57950.47, 2133.60, 123.47),
-    Waypoint("TOLSU", 3788.66, 49848.85, 2133.60, 123.47),
-    Waypoint("MARTIN", -38123.21, 41103.20, 2133.60, 123.47),
-    Waypoint("MG403", -29788.86, 28279.77, 1524.0, 123.47),
-    Waypoint("MG402", -26759.25, 23616.67, 1524.0, 82.31),
-    Waypoint("MG401", -16175.05, 14299.41, 1280.16, 82.31),
-    Waypoint("RWY13", 55.74, -53.08, 15.85, 72.02),
-]
+# The bundled Málaga RWY 13 approach (the paper's table, LOJAS y corrected).
+MALAGA = load_procedure("lemg-rwy13").approach
 
 N = 1_000_000
-
-
-def best_of(fn: Callable[[], object], repeat: int = 5) -> float:
-    """Shortest wall time of ``repeat`` calls, s."""
-    times = []
-    for _ in range(repeat):
-        start = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - start)
-    return min(times)
 
 
 def main() -> None:

@@ -7,25 +7,14 @@ Run: python benchmarks/performance_model.py
 
 from __future__ import annotations
 
-import time
-from collections.abc import Callable
-
 import numpy as np
 
 from arsim.performance import Bada3Performance
 from arsim.units import FT, G0, KT
+from timing import best_of
 
 N = 1_000_000
 REPEAT = 5
-
-
-def best_of(fn: Callable[[], object]) -> float:
-    times = []
-    for _ in range(REPEAT):
-        start = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - start)
-    return min(times)
 
 
 def main() -> None:
@@ -57,8 +46,8 @@ def main() -> None:
         idle = c.cf3 * (1.0 - alt / FT / c.cf4) / 60.0
         return np.where((alt_rate >= 0.0) | (alt < 2000 * FT), nominal, idle)
 
-    t_arsim = best_of(arsim_model)
-    t_plain = best_of(plain_numpy)
+    t_arsim = best_of(arsim_model, REPEAT)
+    t_plain = best_of(plain_numpy, REPEAT)
     print(f"states: {N:,}  (best of {REPEAT})")
     print(f"arsim Bada3Performance thrust + fuel_flow: {N / t_arsim / 1e6:6.1f} M states/s")
     print(f"plain numpy, same formulas inline:         {N / t_plain / 1e6:6.1f} M states/s")

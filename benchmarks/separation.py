@@ -8,14 +8,12 @@ Ts = 90 s), one row per aircraft per second.
 
 from __future__ import annotations
 
-import time
-from collections.abc import Callable
-
 import numpy as np
 import pandas as pd
 
 from arsim.atc import SeparationMinima, SeparationMonitor, check_separation, check_separation_arrays
 from arsim.units import FT, NM
+from timing import best_of
 
 MINIMA = SeparationMinima(time_s=90.0)
 
@@ -42,16 +40,6 @@ def records(n_aircraft: int, n_times: int, seed: int = 0) -> pd.DataFrame:
             "gs_mps": np.broadcast_to(speed, shape).ravel(),
         }
     )
-
-
-def best_of(fn: Callable[[], object], repeat: int = 3) -> float:
-    """Shortest wall time of ``repeat`` calls, s."""
-    times = []
-    for _ in range(repeat):
-        start = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - start)
-    return min(times)
 
 
 def per_record(frame: pd.DataFrame) -> None:
@@ -85,12 +73,12 @@ def scenario(n_aircraft: int, n_times: int) -> None:
         f"{len(report.conflicts):,} conflict episodes"
     )
     rows = [
-        ("check_separation (DataFrame)", best_of(lambda: check_separation(frame, MINIMA))),
+        ("check_separation (DataFrame)", best_of(lambda: check_separation(frame, MINIMA), 3)),
         (
             "check_separation_arrays",
-            best_of(lambda: check_separation_arrays(*cols, **extra, minima=MINIMA)),
+            best_of(lambda: check_separation_arrays(*cols, **extra, minima=MINIMA), 3),
         ),
-        ("SeparationMonitor, one update per record", best_of(lambda: per_record(frame))),
+        ("SeparationMonitor, one update per record", best_of(lambda: per_record(frame), 3)),
     ]
     for name, seconds in rows:
         print(f"  {name:<44} {seconds * 1e3:9.1f} ms  {pairs / seconds:14,.0f} pairs/s")

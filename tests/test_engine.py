@@ -4,8 +4,9 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from arsim.performance import Bada3Performance
+from arsim.performance import Bada3Performance, load_performance
 from arsim.sim import (
+    Batch,
     Scenario,
     Simulation,
     SimulationError,
@@ -137,9 +138,25 @@ def test_variable_mass_burns_off(a320: Bada3Performance) -> None:
     assert last.mass_kg == pytest.approx(a320.reference_mass - last.fuel_kg, rel=1e-6)
 
 
+class _Broken(Simulation):
+    """A scenario whose first aircraft appears nowhere (a NaN position)."""
+
+    def spawn(self, i: int, t: float) -> None:
+        super().spawn(i, t)
+        if i == 0:
+            self.fleet.x[self.base] = np.nan
+
+
 def test_non_physical_state_is_an_error_naming_the_aircraft() -> None:
-    sim = Simulation(Scenario(missed_approach="none"))
-    sim._spawn(0)
-    sim.fleet.x[0] = np.nan
-    with pytest.raises(SimulationError, match="aircraft 0"):
-        sim._check_finite(12.0)
+    with pytest.raises(SimulationError, match="aircraft 0: non-physical"):
+        _Broken(Scenario(missed_approach="none")).run()
+
+
+def test_a_failed_scenario_of_a_batch_stops_alone_when_not_strict() -> None:
+    perf = load_performance("bada3", "A320", None)
+    good = Simulation(Scenario(missed_approach="none"), performance=perf)
+    bad = _Broken(Scenario(missed_approach="none"), performance=perf)
+    ok, failed = Batch([good, bad]).run(strict=False)
+    assert ok.error is None and len(ok.landed) == good.n
+    assert failed.error is not None and failed.error.startswith("scenario 1: aircraft 0:")
+    assert not failed.landed

@@ -9,7 +9,7 @@ infeasible with its reason). Time and fuel are measured MAPt to MAPt, as in the 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Iterable
+from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -17,9 +17,10 @@ from typing import Any
 
 import pandas as pd
 
+from arsim.airspace import Procedure, load_procedure
 from arsim.atc.ars import AircraftReinjectionSystem, ArsSettings
-from arsim.performance import co2_from_fuel
-from arsim.sim import Scenario, Simulation, SimulationResult, summarize
+from arsim.performance import PerformanceModel, co2_from_fuel, load_performance
+from arsim.sim import Batch, Scenario, Simulation, SimulationResult, summarize
 from arsim.units import NM
 
 EXAMPLE = (90.0, 4)
@@ -58,16 +59,37 @@ class PaperStudy:
             performance=self.performance, bada_dir=self.bada_dir, dt_s=self.dt_s, t1_s=self.t1_s,
         )  # fmt: skip
 
-    def simulate(
-        self, spacing_s: float, k: int, missed_approach: str, *, stop_on_fallback: bool = False
-    ) -> SimulationResult:
-        """One run; ``stop_on_fallback``: an ARS run stops when ATC falls back to the chart."""
+    def simulation(
+        self,
+        spacing_s: float,
+        k: int,
+        missed_approach: str,
+        *,
+        stop_on_fallback: bool = False,
+        performance: PerformanceModel | None = None,
+        procedure: Procedure | None = None,
+    ) -> Simulation:
+        """One run, ready to fly alone or in a batch; an ARS run with ``stop_on_fallback``
+        stops when ATC falls back to the chart (only what it decided matters then)."""
         sc = self.scenario(spacing_s, k, missed_approach)
         policy = None
         if missed_approach == "ars":
             policy = AircraftReinjectionSystem(replace(self.ars, t1_s=self.t1_s))
-        until = _fell_back if stop_on_fallback else None
-        return Simulation(sc, policy=policy).run(until=until)
+        return Simulation(
+            sc,
+            policy=policy,
+            performance=performance,
+            procedure=procedure,
+            until=_fell_back if stop_on_fallback else None,
+        )
+
+    def simulate(
+        self, spacing_s: float, k: int, missed_approach: str, *, stop_on_fallback: bool = False
+    ) -> SimulationResult:
+        """One run, flown alone."""
+        return self.simulation(
+            spacing_s, k, missed_approach, stop_on_fallback=stop_on_fallback
+        ).run()
 
 
 def _fell_back(result: SimulationResult) -> bool:
@@ -82,28 +104,29 @@ class Example:
     ars: SimulationResult
 
 
-def conventional_case(study: PaperStudy, spacing_s: float) -> dict[str, Any]:
-    """The conventional missed approach at spacing Ts, MAPt to MAPt (time s, fuel kg).
+def conventional_outcome(result: SimulationResult) -> dict[str, Any]:
+    """The conventional missed approach of a run, MAPt to MAPt (time s, fuel kg).
 
-    Flown once per Ts: the aborting aircraft's conventional maneuver does not interact
-    with the flow behind it, so it is the same for every k (the tests check this).
+    The study flies it once per Ts (with k = the example's): the aborting aircraft's
+    conventional maneuver does not interact with the flow behind it, so it is the same
+    for every k (the tests check this).
     """
-    s = summarize(study.simulate(spacing_s, EXAMPLE[1], "conventional"))
+    s = summarize(result)
     return {"time_s": s["mapt_to_mapt_s"], "fuel_kg": s["mapt_to_mapt_fuel_kg"]}
 
 
-def ars_case(study: PaperStudy, spacing_s: float, k: int) -> dict[str, Any]:
+def ars_outcome(result: SimulationResult) -> dict[str, Any]:
     """ARS into the gap k aircraft behind, MAPt to MAPt, or why it is not feasible."""
-    res = study.simulate(spacing_s, k, "ars", stop_on_fallback=True)
-    if _fell_back(res):
-        reason = res.clearance.details.get("fallback_reason") if res.clearance else None
+    k = result.scenario.aircraft_to_gap
+    if _fell_back(result):
+        reason = result.clearance.details.get("fallback_reason") if result.clearance else None
         return {
             "feasible": False, "time_s": math.nan, "fuel_kg": math.nan, "join_nm": math.nan,
             "timing_error_s": math.nan, "conflicts": 0, "fallback_reason": reason,
         }  # fmt: skip
-    s = summarize(res)
+    s = summarize(result)
     rein = s.get("reinjection")
-    a1 = res.scenario.missed_index
+    a1 = result.scenario.missed_index
     feasible = rein is not None and rein.get("aircraft_between") == k
     return {
         "feasible": feasible,
@@ -142,9 +165,31 @@ def case_row(spacing_s: float, k: int, conv: dict[str, Any], ars: dict[str, Any]
     }
 
 
-def _task(args: tuple[PaperStudy, float, int | None]) -> dict[str, Any]:
-    study, ts, k = args
-    return conventional_case(study, ts) if k is None else ars_case(study, ts, k)
+Run = tuple[float, int | None]
+"""One run of the study: (Ts, k) of an ARS run, (Ts, None) of the conventional one."""
+
+
+def _fly(study: PaperStudy, runs: list[Run]) -> list[SimulationResult]:
+    """The runs, flown together in one batch (one performance model, one procedure)."""
+    performance = load_performance(study.performance, study.aircraft, study.bada_dir)
+    procedure = load_procedure(study.procedure)
+    sims = [
+        study.simulation(ts, EXAMPLE[1], "conventional", performance=performance,
+                         procedure=procedure)
+        if k is None
+        else study.simulation(ts, k, "ars", stop_on_fallback=True, performance=performance,
+                              procedure=procedure)
+        for ts, k in runs
+    ]  # fmt: skip
+    return Batch(sims).run()
+
+
+def _outcomes(study: PaperStudy, runs: list[Run]) -> list[dict[str, Any]]:
+    """What the study keeps of each run (what crosses a process boundary)."""
+    return [
+        conventional_outcome(res) if k is None else ars_outcome(res)
+        for (_, k), res in zip(runs, _fly(study, runs), strict=True)
+    ]
 
 
 def run_study(
@@ -152,29 +197,40 @@ def run_study(
     jobs: int = 1,
     progress: Callable[[int, int], None] | None = None,
 ) -> tuple[pd.DataFrame, Example]:
-    """Every case of the study (on ``jobs`` processes); the table and the worked example.
+    """Every case of the study, on ``jobs`` processes; the table and the worked example.
 
-    The worked example (Ts = 90 s, k = 4) is flown once more in this process for its
-    figures (its runs hold the trajectories).
+    The runs are dealt out into ``jobs`` batches (:class:`~arsim.sim.Batch`); this
+    process flies the first, with the worked example's two runs (Ts = 90 s, k = 4),
+    whose trajectories the figures need; the others go to a pool of processes and send
+    back only their outcomes. ``progress(runs done, total)`` as batches finish.
     """
     cases = study.cases()
-    tasks: list[tuple[PaperStudy, float, int | None]] = [(study, ts, None) for ts in study.spacings]
-    tasks += [(study, ts, k) for ts, k in cases]
-    done: list[dict[str, Any]] = []
-    pool = ProcessPoolExecutor(max_workers=jobs) if jobs > 1 else None
+    runs: list[Run] = [(ts, None) for ts in study.spacings] + list(cases)
+    example_runs: list[Run] = [(EXAMPLE[0], None), EXAMPLE]
+    shares = [runs[i::jobs] for i in range(max(jobs, 1))]
+    away = [share for share in shares[1:] if share]
+    here = [r for r in shares[0] if r not in example_runs] + example_runs
+    total = len(runs) + sum(r not in runs for r in example_runs)
+    outcomes: dict[Run, dict[str, Any]] = {}
+    pool = ProcessPoolExecutor(max_workers=jobs - 1) if jobs > 1 else None
     try:
-        work: Iterable[dict[str, Any]] = pool.map(_task, tasks) if pool else map(_task, tasks)
-        for n, out in enumerate(work, 1):
-            done.append(out)
+        futures = (
+            [pool.submit(_outcomes, study, share) for share in shares[1:] if share] if pool else []
+        )
+        results = _fly(study, here)
+        for run, res in zip(here, results, strict=True):
+            outcomes[run] = conventional_outcome(res) if run[1] is None else ars_outcome(res)
+        done = len(here)
+        if progress:
+            progress(done, total)
+        for future, share in zip(futures, away, strict=True):
+            outcomes.update(zip(share, future.result(), strict=True))
+            done += len(share)
             if progress:
-                progress(n, len(tasks))
+                progress(done, total)
     finally:
         if pool is not None:
             pool.shutdown(cancel_futures=True)
-    conv = dict(zip(study.spacings, done[: len(study.spacings)], strict=True))
-    rows = [
-        case_row(ts, k, conv[ts], ars)
-        for (ts, k), ars in zip(cases, done[len(study.spacings) :], strict=True)
-    ]
-    example = Example(study.simulate(*EXAMPLE, "conventional"), study.simulate(*EXAMPLE, "ars"))
+    rows = [case_row(ts, k, outcomes[(ts, None)], outcomes[(ts, k)]) for ts, k in cases]
+    example = Example(results[here.index(example_runs[0])], results[here.index(example_runs[1])])
     return pd.DataFrame(rows, columns=COLUMNS), example

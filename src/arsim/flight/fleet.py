@@ -69,12 +69,15 @@ class Fleet:
     gains: GuidanceGains = field(default_factory=GuidanceGains)
     constant_mass: bool = True
     delta_temp: float = 0.0
+    """ISA temperature offset of aircraft spawned without one of their own, K."""
 
     def __post_init__(self) -> None:
         z = np.zeros(self.n)
         self.active: BoolArray = np.zeros(self.n, dtype=bool)
         self.x, self.y, self.alt, self.heading = z.copy(), z.copy(), z.copy(), z.copy()
         self.gs, self.bank, self.mass, self.fuel = z.copy(), z.copy(), z.copy(), z.copy()
+        self.dtemp = np.full(self.n, float(self.delta_temp))
+        """ISA temperature offset of each aircraft's atmosphere, K (scenarios of a batch differ)."""
         self.piece: IntArray = np.zeros(self.n, dtype=np.intp)
         self.last_piece: IntArray = np.zeros(self.n, dtype=np.intp)
         self.route: IntArray = np.zeros(self.n, dtype=np.intp)
@@ -94,9 +97,13 @@ class Fleet:
         self.last_piece[i] = self.routes.last_piece(route)
         self.ds[i] = 0.0
 
-    def spawn(self, i: int, route: int, mass: float) -> None:
-        """Activate aircraft i at the start pose, altitude and speed of ``route``."""
+    def spawn(self, i: int, route: int, mass: float, delta_temp: float | None = None) -> None:
+        """Activate aircraft i at the start pose, altitude and speed of ``route``.
+
+        ``delta_temp``: the ISA offset (K) of the atmosphere it flies in (default: the fleet's).
+        """
         r = self.routes
+        self.dtemp[i] = self.delta_temp if delta_temp is None else delta_temp
         self.assign(i, route)
         k = self.piece[i]
         self.x[i], self.y[i], self.heading[i] = r.x0[k], r.y0[k], r.heading0[k]
@@ -171,9 +178,10 @@ class Fleet:
         mass = self.mass[idx]
         alt = self.alt[idx]
         perf = self.performance
-        rho = atmosphere.density(alt, self.delta_temp)
-        level_drag = perf.thrust(v, 0.0, 0.0, alt, 0.0, mass, bank, density=rho)
-        t_max = perf.max_climb_thrust(alt, v, self.delta_temp)
+        dtemp = self.dtemp[idx]
+        rho = atmosphere.density(alt, dtemp)
+        level_drag = perf.thrust(v, 0.0, 0.0, alt, 0.0, mass, bank, dtemp, density=rho)
+        t_max = perf.max_climb_thrust(alt, v, dtemp)
         vs_max = _clip((t_max - level_drag - mass * gs_rate) * v / (mass * G0), 0.0, lim.max_vs)
         vs = _clip(vs, lim.min_vs, vs_max)
         hold = (slope == 0.0) & (np.abs(error) < gains.altitude_capture_m)
@@ -182,7 +190,7 @@ class Fleet:
         # Performance on the flown state (Algorithms 1-2).
         tas = np.hypot(v, vs)
         gamma = np.arctan2(vs, v)
-        thrust = perf.thrust(tas, gs_rate, gamma, alt, vs, mass, bank, density=rho)
+        thrust = perf.thrust(tas, gs_rate, gamma, alt, vs, mass, bank, dtemp, density=rho)
         flow = perf.fuel_flow(tas, alt, vs, thrust)
 
         # Integrate: heading first, position on the mean heading of the step.

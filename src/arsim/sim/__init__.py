@@ -1,5 +1,6 @@
 """The simulation engine: arrival flow, flyable aircraft, ATC events, 1 Hz records."""
 
+from arsim.sim.batch import Batch
 from arsim.sim.engine import Event, Simulation, SimulationError, SimulationResult
 from arsim.sim.scenario import Scenario
 from arsim.sim.summary import summarize, trajectories, write_outputs
@@ -7,6 +8,7 @@ from arsim.sim.traffic import ArrivalFlow, arrival_flow
 
 __all__ = [
     "ArrivalFlow",
+    "Batch",
     "Event",
     "Scenario",
     "Simulation",

@@ -1,11 +1,11 @@
-"""The time-stepping engine: the arrival flow flown by flyable aircraft, ATC on events.
+"""One scenario in the engine: its flow, its ATC, and what happens to its aircraft.
 
-Fixed step ``dt`` (1 s, the paper's, or a divisor of it); every aircraft advances at once
-(:class:`~arsim.flight.Fleet`); events are found with array comparisons and handled one
-by one (they are rare): an aircraft passing a waypoint, the aborting aircraft reaching
-the MAPt (ATC gives it a clearance and the engine builds its new reference), an aircraft
-landing (passing the threshold). Records are taken at 1 Hz after each whole second.
-No global state: everything lives in the :class:`Simulation` object.
+A :class:`Simulation` is one scenario's layer over the engine's shared arrays: it spawns
+its aircraft, handles the events of its aircraft (a waypoint passed, the aborting
+aircraft reaching the MAPt: ATC gives it a clearance and a new reference; a landing) and
+keeps its result. The time loop itself is :class:`arsim.sim.batch.Batch`, which advances
+the aircraft of many scenarios in one :class:`~arsim.flight.Fleet`; ``Simulation.run()``
+is a batch of one. No global state: everything lives in these two objects.
 """
 
 from __future__ import annotations
@@ -72,10 +72,16 @@ class SimulationResult:
     landed: dict[int, float] = field(default_factory=dict)
     reinjected_at: float | None = None
     """ARS: time the aborting aircraft flew over the reinjection point, s."""
+    error: str | None = None
+    """Why the run failed (a batch run with ``strict=False`` goes on without it)."""
 
 
 class Simulation:
-    """One scenario on one procedure with one performance model."""
+    """One scenario on one procedure with one performance model.
+
+    ``until(result)``, checked after each event of this scenario, stops its run early:
+    the result is then partial (a study that only needs what ATC decided stops there).
+    """
 
     def __init__(
         self,
@@ -85,6 +91,7 @@ class Simulation:
         performance: PerformanceModel | None = None,
         policy: MissedApproachPolicy | None = None,
         limits: FlightLimits | None = None,
+        until: Callable[[SimulationResult], bool] | None = None,
     ):
         self.scenario = sc = scenario
         self.procedure = procedure or load_procedure(sc.procedure)
@@ -102,35 +109,76 @@ class Simulation:
             if sc.missed_approach == "ars"
             else ConventionalMissedApproach()
         )
-        self.flow = arrival_flow(sc.n_aircraft, sc.spacing_s, gap_after=sc.gap_leader)
-        self.routes = RouteTable()
+        self.limits = limits or FlightLimits()
+        self.until = until
+        self.landing_progress: Callable[[int, int], None] | None = None
+        self.flow = arrival_flow(
+            sc.n_aircraft,
+            sc.spacing_s,
+            gap_after=sc.gap_leader,
+            jitter_s=sc.spacing_jitter_s,
+            seed=sc.seed,
+        )
         approach = self.procedure.approach_from(self.procedure.entry.name, include_mapt=True)
         self.approach = ReferenceTrajectory(approach)
-        self.approach_route = self.routes.add(self.approach)
-        self.fleet = Fleet(
-            sc.n_aircraft,
-            self.performance,
-            self.routes,
-            limits=limits or FlightLimits(),
-            constant_mass=sc.constant_mass,
-            delta_temp=sc.delta_temp_k,
-        )
-        n = sc.n_aircraft
-        self.phase = np.zeros(n, dtype=np.int8)
-        self.next_wp = np.zeros(n, dtype=np.intp)
-        self.wp_end = np.zeros(n, dtype=np.intp)
-        self.final_start = np.full(n, math.inf)
-        """Along-route distance from which each aircraft is in trail on final, m."""
-        self.climb_end = np.zeros(n)
-        """Along-route distance where a missed approach's straight climb-out ends, m."""
-        self.climb_d0 = np.zeros(n)
-        """Distance to threshold where that climb-out began (runs on negative), m."""
-        self.trail_rules: dict[int, TrailRule] = {}
-        """Aircraft whose place in the sequence their clearance defines (ARS)."""
-        self._t = 0.0
         self.references: list[ReferenceTrajectory | None] = [
             self.approach.shifted(t) for t in self.flow.entry_times
         ]
+        self.t_limit = float(self.flow.entry_times[-1]) + 3.0 * self.approach.duration + 7200.0
+        """Simulated time by which every aircraft must have landed, s."""
+        self.spawned = 0
+        self.now = 0.0
+        """Time at the end of the step being handled, s (the engine sets it)."""
+
+    @property
+    def n(self) -> int:
+        return self.scenario.n_aircraft
+
+    def bind(self, fleet: Fleet, routes: RouteTable, base: int, arrays: EngineArrays) -> None:
+        """Fly this scenario's aircraft as aircraft base..base+n-1 of the engine's arrays."""
+        self.fleet, self.routes, self.base = fleet, routes, base
+        view = slice(base, base + self.n)
+        self.phase = arrays.phase[view]
+        self.next_wp = arrays.next_wp[view]
+        self.wp_end = arrays.wp_end[view]
+        self.final_start = arrays.final_start[view]
+        self.climb_end = arrays.climb_end[view]
+        self.climb_d0 = arrays.climb_d0[view]
+        self.trail_rules = arrays.trail_rules
+        """Aircraft (engine index) whose place in the sequence their clearance defines."""
+        self.approach_route = routes.add(self.approach)
+        self.result = SimulationResult(
+            self.scenario,
+            self.procedure,
+            self.performance,
+            self.flow,
+            RecordBuffer(),
+            [],
+            self.references,
+        )
+
+    def run(
+        self,
+        progress: Callable[[int, int], None] | None = None,
+        until: Callable[[SimulationResult], bool] | None = None,
+    ) -> SimulationResult:
+        """Fly until every aircraft has landed; ``progress(landed, total)`` after each landing.
+
+        ``until`` replaces the simulation's own stopping rule (see the class).
+        """
+        from arsim.sim.batch import Batch
+
+        if until is not None:
+            self.until = until
+        self.landing_progress = progress
+        return Batch([self]).run()[0]
+
+    def finished(self) -> bool:
+        """Every aircraft has entered and landed, or ``until`` says the run is over."""
+        view = slice(self.base, self.base + self.n)
+        if self.spawned == self.n and not self.fleet.active[view].any():
+            return True
+        return self.until is not None and self.until(self.result)
 
     # -- routes -------------------------------------------------------------------------
 
@@ -140,7 +188,7 @@ class Simulation:
         It counts as in trail on final from the procedure's in-trail fix, if the route
         passes it (a clearance's own trail rule, ARS's, takes over in the records).
         """
-        self.fleet.assign(i, route)
+        self.fleet.assign(self.base + i, route)
         first, end = self.routes.waypoint_range(route)
         self.next_wp[i], self.wp_end[i] = first, end
         self.climb_end[i] = 0.0
@@ -154,110 +202,20 @@ class Simulation:
             return math.inf
         return float(self.routes.wp_s[first + len(names) - 1 - names[::-1].index(name)])
 
-    def _spawn(self, i: int) -> None:
-        self.fleet.spawn(i, self.approach_route, self.mass)
+    def spawn(self, i: int, t: float) -> None:
+        """Aircraft i appears at the entry fix at time t (s)."""
+        sc = self.scenario
+        self.fleet.spawn(self.base + i, self.approach_route, self.mass, sc.delta_temp_k)
         self._give_route(i, self.approach_route)
         self.next_wp[i] += 1  # the entry fix: it is where the aircraft appears
+        self.spawned += 1
+        self.result.events.append(Event(t, i, "waypoint", self.procedure.entry.name, 0.0))
 
-    # -- the run ------------------------------------------------------------------------
+    # -- events -------------------------------------------------------------------------
 
-    def run(
-        self,
-        progress: Callable[[int, int], None] | None = None,
-        until: Callable[[SimulationResult], bool] | None = None,
-    ) -> SimulationResult:
-        """Fly until every aircraft has landed; ``progress(landed, total)`` after each landing.
-
-        ``until(result)``, checked after every step, stops the run early: the result is
-        then partial (a study that only needs to know what ATC decided stops there).
-        """
-        sc, fleet = self.scenario, self.fleet
-        dt = sc.dt_s
-        per_record = round(1.0 / dt)
-        records = RecordBuffer()
-        result = SimulationResult(
-            sc, self.procedure, self.performance, self.flow, records, [], self.references
-        )
-        entry = self.flow.entry_times
-        spawned = np.zeros(sc.n_aircraft, dtype=bool)
-        t_limit = float(entry[-1]) + 3.0 * self.approach.duration + 7200.0
-        step = 0
-        while True:
-            t = step * dt
-            for i in np.flatnonzero(~spawned & (entry <= t + 1e-9)):
-                self._spawn(int(i))
-                spawned[i] = True
-                result.events.append(Event(t, int(i), "waypoint", self.procedure.entry.name, 0.0))
-            s_before, fuel_before = fleet.progress(), fleet.fuel.copy()
-            fleet.step(dt)
-            step += 1
-            t = self._t = step * dt
-            self._check_finite(t)
-            self._events(result, s_before, fuel_before, t, dt, progress)
-            if step % per_record == 0:
-                records.append(
-                    t,
-                    fleet,
-                    self.phase,
-                    self.routes,
-                    self.final_start,
-                    self.climb_end,
-                    self.climb_d0,
-                    self.trail_rules,
-                )
-            if (spawned.all() and not fleet.active.any()) or (until is not None and until(result)):
-                return result
-            if t > t_limit:
-                airborne = ", ".join(str(i) for i in np.flatnonzero(fleet.active))
-                raise SimulationError(f"aircraft {airborne} still airborne at t = {t:.0f} s")
-
-    def _check_finite(self, t: float) -> None:
-        f = self.fleet
-        bad = f.active & ~(
-            np.isfinite(f.x)
-            & np.isfinite(f.y)
-            & np.isfinite(f.alt)
-            & np.isfinite(f.fuel)
-            & (f.gs > 0)
-        )
-        if bad.any():
-            i = int(np.flatnonzero(bad)[0])
-            raise SimulationError(f"aircraft {i}: non-physical state at t = {t:.1f} s")
-
-    def _events(
-        self,
-        result: SimulationResult,
-        s_before: np.ndarray,
-        fuel_before: np.ndarray,
-        t: float,
-        dt: float,
-        progress: Callable[[int, int], None] | None,
-    ) -> None:
-        """Waypoints passed during the step that ended at t, in time order per aircraft."""
-        f, routes = self.fleet, self.routes
-        while True:
-            watching = f.active & (self.next_wp < self.wp_end)
-            target = routes.wp_s[np.minimum(self.next_wp, len(routes.wp_s) - 1)]
-            s_after = f.progress()
-            hit = np.flatnonzero(watching & (s_after >= target))
-            if hit.size == 0:
-                return
-            for hit_i in hit:
-                i = int(hit_i)
-                w = int(self.next_wp[i])
-                span = s_after[i] - s_before[i]
-                frac = 1.0 if span <= 0 else float(np.clip((target[i] - s_before[i]) / span, 0, 1))
-                t_cross = t - dt + frac * dt
-                fuel = float(fuel_before[i] + frac * (f.fuel[i] - fuel_before[i]))
-                self.next_wp[i] += 1
-                self._passed(result, i, routes.wp_name[w], t_cross, fuel, w == self.wp_end[i] - 1)
-                if not f.active[i] and progress is not None:
-                    progress(len(result.landed), self.scenario.n_aircraft)
-
-    def _passed(
-        self, result: SimulationResult, i: int, name: str, t: float, fuel: float, last: bool
-    ) -> None:
-        sc, mapt = self.scenario, self.procedure.mapt.name
+    def passed(self, i: int, name: str, t: float, fuel: float, last: bool) -> None:
+        """Aircraft i flew over waypoint ``name`` at t (s) with ``fuel`` (kg) burnt."""
+        sc, mapt, result = self.scenario, self.procedure.mapt.name, self.result
         result.events.append(Event(t, i, "waypoint", name, fuel))
         if (
             name == mapt
@@ -267,7 +225,7 @@ class Simulation:
         ):
             result.missed_at = (t, fuel)
             result.events.append(Event(t, i, "missed_approach", name, fuel))
-            self._missed_approach(result, i)
+            self._missed_approach(i)
         elif name == mapt and self.phase[i] != APPROACH and result.back_at is None:
             result.back_at = (t, fuel)
         elif name == AUX_NAMES[2] and self.phase[i] == REINJECTION:
@@ -275,37 +233,61 @@ class Simulation:
         elif last:
             result.landed[i] = t
             result.events.append(Event(t, i, "landed", name, fuel))
-            self.fleet.active[i] = False
+            self.fleet.active[self.base + i] = False
             self.references[i] = None
-            self.trail_rules.pop(i, None)
+            self.trail_rules.pop(self.base + i, None)
+            if self.landing_progress is not None:
+                self.landing_progress(len(result.landed), sc.n_aircraft)
 
-    def _missed_approach(self, result: SimulationResult, i: int) -> None:
+    def _missed_approach(self, i: int) -> None:
         """ATC's clearance for aircraft i, flown from where it is at the end of this step."""
-        f = self.fleet
-        t = self._t
-        pose = (float(f.x[i]), float(f.y[i]), float(f.heading[i]))
+        f, g = self.fleet, self.base + i
+        t = self.now
+        pose = (float(f.x[g]), float(f.y[g]), float(f.heading[g]))
         ctx = MissedApproachContext(
             self.procedure,
             t,
             i,
             pose,
-            float(f.alt[i]),
-            float(f.gs[i]),
+            float(f.alt[g]),
+            float(f.gs[g]),
             tuple(self.references),
             self.scenario.spacing_s,
         )
         clearance = self.policy.clearance(ctx)
-        result.clearance = clearance
+        self.result.clearance = clearance
         reference = clearance.reference or ReferenceTrajectory(
-            clearance.waypoints, pose, start_alt=float(f.alt[i]), start_speed=float(f.gs[i]), t0=t
+            clearance.waypoints, pose, start_alt=float(f.alt[g]), start_speed=float(f.gs[g]), t0=t
         )
         self.references[i] = reference
-        remaining = float(self.routes.s_end[f.last_piece[i]] - f.progress()[i])
+        remaining = float(self.routes.s_end[f.last_piece[g]] - f.progress()[g])
         route = self.routes.add(reference)
         self._give_route(i, route)
         if clearance.climb_out_to is not None:
             self.climb_end[i] = self._waypoint_distance(route, clearance.climb_out_to)
             self.climb_d0[i] = remaining
         if clearance.trail is not None:
-            self.trail_rules[i] = clearance.trail
+            self.trail_rules[g] = clearance.trail
         self.phase[i] = REINJECTION if clearance.procedure == "ars" else MISSED_APPROACH
+
+
+@dataclass
+class EngineArrays:
+    """The engine's per-aircraft ATC state, one entry per aircraft of every scenario."""
+
+    n: int
+
+    def __post_init__(self) -> None:
+        self.phase = np.zeros(self.n, dtype=np.int8)
+        self.next_wp = np.zeros(self.n, dtype=np.intp)
+        """Index (in the route table's waypoints) of the next waypoint to watch."""
+        self.wp_end = np.zeros(self.n, dtype=np.intp)
+        """One past the last waypoint of the aircraft's route."""
+        self.final_start = np.full(self.n, math.inf)
+        """Along-route distance from which each aircraft is in trail on final, m."""
+        self.climb_end = np.zeros(self.n)
+        """Along-route distance where a missed approach's straight climb-out ends, m."""
+        self.climb_d0 = np.zeros(self.n)
+        """Distance to threshold where that climb-out began (runs on negative), m."""
+        self.trail_rules: dict[int, TrailRule] = {}
+        """Aircraft whose place in the sequence their clearance defines (ARS)."""

@@ -114,6 +114,27 @@ class RecordBuffer:
             }
         )
 
+    def split(self, owner: npt.NDArray[np.intp], base: npt.NDArray[np.intp]) -> list[RecordBuffer]:
+        """The records of each scenario of a batch, numbered from 0 within it.
+
+        Aircraft g belongs to scenario ``owner[g]``, whose aircraft 0 is ``base[k]``; each
+        part keeps the (time, aircraft) order of the whole.
+        """
+        parts = [RecordBuffer() for _ in base]
+        if not self._chunks:
+            return parts
+        columns = {name: np.concatenate([c[name] for c in self._chunks]) for name in _FIELDS}
+        scenario = owner[columns["aircraft"]]
+        order = np.argsort(scenario, kind="stable")
+        bounds = np.searchsorted(scenario[order], np.arange(1, len(base)))
+        rows = np.split(order, bounds)
+        for k, (part, idx) in enumerate(zip(parts, rows, strict=True)):
+            if idx.size:
+                chunk = {name: col[idx] for name, col in columns.items()}
+                chunk["aircraft"] = (chunk["aircraft"] - base[k]).astype(np.int32)
+                part._chunks.append(chunk)
+        return parts
+
     def to_frame(
         self, frame: LocalFrame | None = None, phase_names: dict[int, str] | None = None
     ) -> pd.DataFrame:

@@ -41,6 +41,10 @@ class Scenario:
     delta_temp_k: float = 0.0
     t1_s: float = 240.0
     """ARS: no reinjection into a gap closer than T1 behind the aborting aircraft, s."""
+    spacing_jitter_s: float = 0.0
+    """Each aircraft enters an extra U(0, J) s after its predecessor (0: the paper's flow)."""
+    seed: int = 0
+    """Seed of the jitter's draws: the same scenario always has the same flow."""
 
     def __post_init__(self) -> None:
         if not (self.spacing_s > 0 and math.isfinite(self.spacing_s)):
@@ -66,6 +70,10 @@ class Scenario:
             )
         if self.missed_index < 0 or self.after_gap < 1:
             raise InputRangeError("needs missed_index >= 0 and after_gap >= 1", field="scenario")
+        if not (self.spacing_jitter_s >= 0 and math.isfinite(self.spacing_jitter_s)):
+            raise InputRangeError(
+                f"must be 0 or more, got {self.spacing_jitter_s:g}", field="spacing_jitter_s"
+            )
         if not self.t1_s >= 0:
             raise InputRangeError(f"must be 0 or more, got {self.t1_s:g}", field="--t1-s")
 

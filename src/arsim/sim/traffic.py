@@ -39,12 +39,15 @@ def arrival_flow(
     gap_after: int | None = None,
     gap_factor: float = 2.0,
     start_s: float = 0.0,
+    jitter_s: float = 0.0,
+    seed: int = 0,
 ) -> ArrivalFlow:
-    """Entry times t_i = start + Ts * (i + (gap_factor - 1) * gaps before i), s.
+    """Entry times t_i = start + Ts * (i + (gap_factor - 1) * gaps before i) + jitter, s.
 
     ``gap_every=g``: aircraft g-1, 2g-1, ... are followed by a gap; ``gap_after=j``:
     aircraft j is; both may be given. ``gap_factor`` is the gap in units of Ts (2, the
-    paper's).
+    paper's). ``jitter_s`` J: each aircraft enters an extra U(0, J) s after its predecessor
+    (the controller spaces no closer than Ts, only wider), drawn from ``seed``.
     """
     if n_aircraft < 1:
         raise InputRangeError(f"must be at least 1, got {n_aircraft}", field="aircraft")
@@ -64,12 +67,17 @@ def arrival_flow(
                 field="gap_after",
             )
         leaders.add(gap_after)
-    steps = np.ones(n_aircraft)
+    if not (jitter_s >= 0 and np.isfinite(jitter_s)):
+        raise InputRangeError(f"must be 0 or more, got {jitter_s:g}", field="spacing_jitter_s")
+    steps = np.full(n_aircraft, float(spacing_s))
     steps[0] = 0.0
     for j in leaders:
-        steps[j + 1] = gap_factor
+        steps[j + 1] = gap_factor * spacing_s
+    if jitter_s > 0:
+        extra = np.random.default_rng(seed).uniform(0.0, jitter_s, n_aircraft)
+        steps[1:] += extra[1:]
     return ArrivalFlow(
         spacing_s=float(spacing_s),
-        entry_times=start_s + spacing_s * np.cumsum(steps),
+        entry_times=start_s + np.cumsum(steps),
         gap_leaders=tuple(sorted(leaders)),
     )

@@ -1,0 +1,183 @@
+"""The engine's time loop: many scenarios advanced together in one array pass.
+
+Each scenario (a :class:`~arsim.sim.engine.Simulation`) owns a contiguous block of the
+aircraft axis of one :class:`~arsim.flight.Fleet`; every step advances the aircraft of
+all scenarios with the same few array operations, so numpy's per-call overhead is paid
+once per step for the whole batch instead of once per scenario. Events are found with
+array comparisons over the whole batch and handed to the scenario that owns the
+aircraft. Scenarios do not see each other: each has its own flow, ATC and result, and
+the dynamics are elementwise, so a scenario flies the same in a batch as alone (the
+tests check this).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+
+import numpy as np
+
+from arsim.flight import Fleet, RouteTable
+from arsim.sim.engine import EngineArrays, Simulation, SimulationError, SimulationResult
+from arsim.sim.records import RecordBuffer
+
+
+class Batch:
+    """Scenarios flown together: one Fleet, one route table, one time loop.
+
+    They must share the performance model object, the time step, the flight limits and
+    the mass rule (constant or not); procedures, flows, masses and ISA offsets may differ.
+    """
+
+    def __init__(self, simulations: Sequence[Simulation]):
+        if not simulations:
+            raise ValueError("a batch needs at least one simulation")
+        first = simulations[0]
+        shared = (first.scenario.dt_s, first.scenario.constant_mass, first.limits)
+        for sim in simulations[1:]:
+            if sim.performance is not first.performance:
+                raise ValueError("the simulations of a batch share one performance model object")
+            if (sim.scenario.dt_s, sim.scenario.constant_mass, sim.limits) != shared:
+                raise ValueError("the simulations of a batch share dt, constant_mass and limits")
+        self.simulations = list(simulations)
+        sizes = np.array([sim.n for sim in simulations])
+        self.base = np.concatenate(([0], np.cumsum(sizes)[:-1]))
+        self.owner = np.repeat(np.arange(len(simulations)), sizes)
+        """Index of the scenario that owns each aircraft of the fleet."""
+        self.routes = RouteTable()
+        self.fleet = Fleet(
+            int(sizes.sum()),
+            first.performance,
+            self.routes,
+            limits=first.limits,
+            constant_mass=first.scenario.constant_mass,
+        )
+        self.arrays = EngineArrays(self.fleet.n)
+        for sim, base in zip(simulations, self.base, strict=True):
+            sim.bind(self.fleet, self.routes, int(base), self.arrays)
+        self.entry = np.concatenate([sim.flow.entry_times for sim in simulations])
+
+    def run(
+        self,
+        progress: Callable[[int, int], None] | None = None,
+        *,
+        strict: bool = True,
+    ) -> list[SimulationResult]:
+        """Fly every scenario to its end; ``progress(finished, total)`` as scenarios finish.
+
+        A scenario that fails (a non-physical state, an aircraft still airborne long after
+        the flow) raises :class:`SimulationError` when ``strict``; otherwise it stops, its
+        result carries the ``error``, and the others go on.
+        """
+        sims, f, a = self.simulations, self.fleet, self.arrays
+        dt = sims[0].scenario.dt_s
+        per_record = round(1.0 / dt)
+        records = RecordBuffer()
+        done = np.zeros(len(sims), dtype=bool)
+        t_limit = np.array([sim.t_limit for sim in sims])
+        order = np.argsort(self.entry, kind="stable")
+        entry_sorted = self.entry[order]
+        next_entry, step = 0, 0
+        while True:
+            t = step * dt
+            while next_entry < order.size and entry_sorted[next_entry] <= t + 1e-9:
+                g = int(order[next_entry])
+                k = int(self.owner[g])
+                next_entry += 1
+                if not done[k]:
+                    sims[k].spawn(g - int(self.base[k]), t)
+            s_before, fuel_before = f.progress(), f.fuel.copy()
+            f.step(dt)
+            step += 1
+            t = step * dt
+            for k, i in self._non_physical().items():
+                self._fail(k, f"aircraft {i}: non-physical state at t = {t:.1f} s")
+                done[k] = True
+            touched = self._events(s_before, fuel_before, t, dt)
+            if step % per_record == 0:
+                records.append(t, f, a.phase, self.routes, a.final_start, a.climb_end,
+                               a.climb_d0, a.trail_rules)  # fmt: skip
+            for k in touched:
+                if not done[k] and sims[k].finished():
+                    done[k] = True
+                    self._stop(k)
+                    if progress is not None:
+                        progress(int(done.sum()), len(sims))
+            late = ~done & (t > t_limit)
+            for late_k in np.flatnonzero(late):
+                k = int(late_k)
+                airborne = ", ".join(str(i) for i in self._local(k))
+                self._fail(k, f"aircraft {airborne} still airborne at t = {t:.0f} s")
+                done[k] = True
+            if done.all():
+                break
+        errors = [sim.result.error for sim in sims if sim.result.error is not None]
+        if strict and errors:
+            raise SimulationError(errors[0])
+        for sim, buffer in zip(sims, records.split(self.owner, self.base), strict=True):
+            sim.result.records = buffer
+        return [sim.result for sim in sims]
+
+    # -- helpers ------------------------------------------------------------------------
+
+    def _events(
+        self, s_before: np.ndarray, fuel_before: np.ndarray, t: float, dt: float
+    ) -> set[int]:
+        """Waypoints passed during the step that ended at t, in time order per aircraft.
+
+        Returns the scenarios that had an event.
+        """
+        f, routes, a = self.fleet, self.routes, self.arrays
+        touched: set[int] = set()
+        for sim in self.simulations:
+            sim.now = t
+        while True:
+            watching = f.active & (a.next_wp < a.wp_end)
+            target = routes.wp_s[np.minimum(a.next_wp, len(routes.wp_s) - 1)]
+            s_after = f.progress()
+            hit = np.flatnonzero(watching & (s_after >= target))
+            if hit.size == 0:
+                return touched
+            for hit_g in hit:
+                g = int(hit_g)
+                k = int(self.owner[g])
+                w = int(a.next_wp[g])
+                span = s_after[g] - s_before[g]
+                frac = 1.0 if span <= 0 else float(np.clip((target[g] - s_before[g]) / span, 0, 1))
+                t_cross = t - dt + frac * dt
+                fuel = float(fuel_before[g] + frac * (f.fuel[g] - fuel_before[g]))
+                a.next_wp[g] += 1
+                last = w == a.wp_end[g] - 1
+                self.simulations[k].passed(g - int(self.base[k]), routes.wp_name[w], t_cross,
+                                           fuel, last)  # fmt: skip
+                touched.add(k)
+
+    def _non_physical(self) -> dict[int, int]:
+        """Scenario -> its first active aircraft whose state is not finite (or not moving)."""
+        f = self.fleet
+        ok = np.isfinite(f.x) & np.isfinite(f.y) & np.isfinite(f.alt) & np.isfinite(f.fuel)
+        bad = np.flatnonzero(f.active & ~(ok & (f.gs > 0)))
+        found: dict[int, int] = {}
+        for g in bad[::-1]:
+            k = int(self.owner[g])
+            found[k] = int(g) - int(self.base[k])
+        return dict(sorted(found.items()))
+
+    def _local(self, k: int) -> list[int]:
+        """Local indices of scenario k's active aircraft."""
+        base, n = int(self.base[k]), self.simulations[k].n
+        return [int(i) for i in np.flatnonzero(self.fleet.active[base : base + n])]
+
+    def _stop(self, k: int) -> None:
+        """Scenario k is over: its aircraft leave the fleet and no more of them enter."""
+        sim = self.simulations[k]
+        base = int(self.base[k])
+        self.fleet.active[base : base + sim.n] = False
+        for g in range(base, base + sim.n):
+            self.arrays.trail_rules.pop(g, None)
+
+    def _fail(self, k: int, message: str) -> None:
+        sim = self.simulations[k]
+        if len(self.simulations) > 1:
+            message = f"scenario {k}: {message}"
+        sim.result.error = message
+        self._stop(k)

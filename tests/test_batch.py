@@ -1,0 +1,106 @@
+"""Batched scenarios: one Fleet for many scenarios flies each exactly as alone."""
+
+import numpy as np
+import pytest
+
+from arsim.performance import load_performance
+from arsim.sim import Batch, Scenario, Simulation, SimulationResult, arrival_flow
+
+PERF = load_performance("bada3", "A320", None)
+
+MIXED = [
+    Scenario(spacing_s=90.0, aircraft_to_gap=4, missed_approach="ars"),
+    Scenario(spacing_s=120.0, aircraft_to_gap=2, missed_approach="conventional", delta_temp_k=15.0),
+    Scenario(spacing_s=150.0, missed_approach="none", mass_kg=60000.0),
+    Scenario(
+        spacing_s=100.0,
+        aircraft_to_gap=3,
+        missed_approach="ars",
+        spacing_jitter_s=20.0,
+        seed=7,
+        missed_index=1,
+        delta_temp_k=-10.0,
+    ),
+]
+
+
+def _same(a: SimulationResult, b: SimulationResult) -> None:
+    assert a.records.to_frame().equals(b.records.to_frame())
+    assert a.events == b.events
+    assert (a.landed, a.missed_at, a.back_at, a.reinjected_at) == (
+        b.landed,
+        b.missed_at,
+        b.back_at,
+        b.reinjected_at,
+    )
+
+
+def test_each_scenario_of_a_batch_flies_bit_identically_to_alone() -> None:
+    alone = [Simulation(sc, performance=PERF).run() for sc in MIXED]
+    together = Batch([Simulation(sc, performance=PERF) for sc in MIXED]).run()
+    for a, b in zip(alone, together, strict=True):
+        _same(a, b)
+        assert b.records.to_frame().aircraft.between(0, b.scenario.n_aircraft - 1).all()
+    assert together[1].back_at is not None and together[0].reinjected_at is not None
+
+
+def test_until_stops_only_its_own_scenario() -> None:
+    def fell_back(res: SimulationResult) -> bool:
+        return res.clearance is not None and res.clearance.procedure != "ars"
+
+    # At Ts = 60 s no gap is usable: ATC falls back and that run stops at once.
+    stop = Simulation(
+        Scenario(spacing_s=60.0, missed_approach="ars"), performance=PERF, until=fell_back
+    )
+    full = Simulation(Scenario(spacing_s=90.0, missed_approach="none"), performance=PERF)
+    stopped, landed = Batch([stop, full]).run()
+    assert fell_back(stopped) and len(stopped.landed) < stop.n
+    assert stopped.records.to_frame().t_s.max() == pytest.approx(stopped.missed_at[0], abs=1.5)
+    assert len(landed.landed) == full.n
+
+
+def test_a_batch_shares_one_performance_model_and_one_step() -> None:
+    other = load_performance("bada3", "A320", None)
+    with pytest.raises(ValueError, match="performance model"):
+        Batch([Simulation(Scenario(), performance=PERF), Simulation(Scenario(), performance=other)])
+    with pytest.raises(ValueError, match="dt"):
+        Batch(
+            [
+                Simulation(Scenario(), performance=PERF),
+                Simulation(Scenario(dt_s=0.5), performance=PERF),
+            ]
+        )
+    with pytest.raises(ValueError, match="at least one"):
+        Batch([])
+
+
+def test_landing_progress_of_a_single_run() -> None:
+    seen: list[tuple[int, int]] = []
+    Simulation(Scenario(missed_approach="none"), performance=PERF).run(
+        lambda done, total: seen.append((done, total))
+    )
+    assert seen == [(i, 10) for i in range(1, 11)]
+
+
+def test_jitter_only_widens_the_spacing_and_is_fixed_by_its_seed() -> None:
+    plain = arrival_flow(12, 90.0, gap_after=6)
+    a = arrival_flow(12, 90.0, gap_after=6, jitter_s=30.0, seed=3)
+    b = arrival_flow(12, 90.0, gap_after=6, jitter_s=30.0, seed=3)
+    c = arrival_flow(12, 90.0, gap_after=6, jitter_s=30.0, seed=4)
+    np.testing.assert_array_equal(a.entry_times, b.entry_times)
+    assert not np.array_equal(a.entry_times, c.entry_times)
+    extra = np.diff(a.entry_times) - np.diff(plain.entry_times)
+    assert (extra >= 0).all() and (extra < 30.0).all() and extra.std() > 3.0
+    assert np.diff(a.entry_times)[6] >= 180.0
+    np.testing.assert_array_equal(
+        arrival_flow(12, 90.0, gap_after=6, jitter_s=0.0).entry_times, plain.entry_times
+    )
+
+
+def test_the_isa_offset_reaches_the_flown_thrust() -> None:
+    cold, hot = (
+        Simulation(Scenario(missed_approach="none", delta_temp_k=dt), performance=PERF).run()
+        for dt in (-15.0, 25.0)
+    )
+    f_cold, f_hot = cold.records.to_frame(), hot.records.to_frame()
+    assert not np.allclose(f_cold.thrust_n, f_hot.thrust_n)

@@ -7,14 +7,12 @@ each field name carries its unit (``z_m``, ``speed_mps``, ``inbound_course_deg``
 
 from __future__ import annotations
 
-import re
-from collections.abc import Iterable
 from pathlib import Path
-from typing import Any, Literal, get_args, get_origin
+from typing import Any, Literal
 
-import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
+from arsim import specfile
 from arsim.errors import ArsimUserError
 
 NAME_PATTERN = r"^[A-Za-z0-9_-]{1,24}$"
@@ -124,45 +122,14 @@ class ProcedureSpec(_Spec):
 # --- reading -------------------------------------------------------------------------
 
 
-class _UniqueKeyLoader(yaml.SafeLoader):
-    """safe_load that refuses a mapping with the same key twice (YAML keeps the last)."""
-
-
-def _construct_mapping(loader: yaml.SafeLoader, node: yaml.MappingNode) -> dict[Any, Any]:
-    seen: set[Any] = set()
-    for key_node, _ in node.value:
-        key = loader.construct_object(key_node)
-        if key in seen:
-            raise yaml.constructor.ConstructorError(
-                None, None, f"duplicate key {key!r}", key_node.start_mark
-            )
-        seen.add(key)
-    return loader.construct_mapping(node)
-
-
-_UniqueKeyLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_mapping)
-
-
 def parse_yaml(text: str, source: str) -> dict[str, Any]:
     """The YAML mapping in ``text``; any syntax error is one ProcedureFileError line."""
-    try:
-        data = yaml.load(text, Loader=_UniqueKeyLoader)  # a SafeLoader
-    except yaml.MarkedYAMLError as exc:
-        mark = exc.problem_mark or exc.context_mark
-        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
-        problem = exc.problem or exc.context or "cannot be parsed"
-        raise ProcedureFileError(f"invalid YAML{where}: {problem}", source=source) from None
-    except yaml.YAMLError as exc:
-        raise ProcedureFileError(f"invalid YAML: {exc}", source=source) from None
-    if data is None:
-        raise ProcedureFileError("the file is empty, expected a YAML mapping", source=source)
-    if not isinstance(data, dict):
-        kind = "a list" if isinstance(data, list) else f"a {type(data).__name__}"
-        raise ProcedureFileError(
-            f"a procedure file is a YAML mapping (name: ..., waypoints: ...), got {kind}",
-            source=source,
-        )
-    return data
+    return specfile.parse_yaml(
+        text,
+        source,
+        kind="a procedure file (name: ..., waypoints: ...)",
+        error=ProcedureFileError,
+    )
 
 
 def validate(data: dict[str, Any], source: str) -> ProcedureSpec:
@@ -170,17 +137,8 @@ def validate(data: dict[str, Any], source: str) -> ProcedureSpec:
     try:
         return ProcedureSpec.model_validate(data)
     except ValidationError as exc:
-        errors = exc.errors(include_url=False)
-        first = errors[0]
-        loc = tuple(first["loc"])
-        reason = _reason(first, loc)
-        name = _waypoint_name(data, loc)
-        if name:
-            reason += f" (waypoint {name})"
-        if len(errors) > 1:
-            more = len(errors) - 1
-            reason += f"; and {more} more error{'s' if more > 1 else ''}"
-        raise ProcedureFileError(reason, source=source, field=format_loc(loc) or None) from None
+        field, reason = specfile.first_error(exc, ProcedureSpec, lambda loc: _waypoint(data, loc))
+        raise ProcedureFileError(reason, source=source, field=field or None) from None
 
 
 def read_spec(path: Path, source: str | None = None) -> ProcedureSpec:
@@ -199,57 +157,7 @@ def read_spec(path: Path, source: str | None = None) -> ProcedureSpec:
     return validate(parse_yaml(text, source), source)
 
 
-# --- one-line error messages -----------------------------------------------------------
-
-
-def format_loc(loc: Iterable[int | str]) -> str:
-    """('waypoints', 3, 'speed_mps') -> 'waypoints[3].speed_mps'."""
-    out = ""
-    for part in loc:
-        if isinstance(part, int):
-            out += f"[{part}]"
-        else:
-            out += f".{part}" if out else str(part)
-    return out
-
-
-def _reason(error: Any, loc: tuple[int | str, ...]) -> str:
-    kind = error["type"]
-    if kind == "extra_forbidden":
-        allowed = _allowed_fields(loc[:-1])
-        hint = f"; allowed here: {', '.join(allowed)}" if allowed else ""
-        return f"unknown field{hint}"
-    if kind == "missing":
-        return "required field is missing"
-    message = str(error["msg"])
-    message = re.sub(r"^(Value error|Assertion failed), ", "", message)
-    message = message[:1].lower() + message[1:]
-    value = error.get("input")
-    if kind != "value_error" and isinstance(value, int | float | str | bool):
-        message += f", got {value!r}"
-    return message
-
-
-def _allowed_fields(loc: tuple[int | str, ...]) -> list[str]:
-    """Field names of the model at ``loc`` in ProcedureSpec, or [] when not a model."""
-    model: Any = ProcedureSpec
-    for part in loc:
-        if isinstance(part, int):
-            continue
-        if not (isinstance(model, type) and issubclass(model, BaseModel)):
-            return []
-        info = model.model_fields.get(part)
-        if info is None:
-            return []
-        model = info.annotation
-        while get_origin(model) is not None:  # list[X] -> X, X | None -> X
-            model = next((a for a in get_args(model) if a is not type(None)), None)
-    if isinstance(model, type) and issubclass(model, BaseModel):
-        return list(model.model_fields)
-    return []
-
-
-def _waypoint_name(data: dict[str, Any], loc: tuple[int | str, ...]) -> str | None:
+def _waypoint(data: dict[str, Any], loc: tuple[int | str, ...]) -> str | None:
     if len(loc) < 2 or loc[0] != "waypoints" or not isinstance(loc[1], int):
         return None
     items = data.get("waypoints")
@@ -257,4 +165,4 @@ def _waypoint_name(data: dict[str, Any], loc: tuple[int | str, ...]) -> str | No
         return None
     item = items[loc[1]]
     name = item.get("name") if isinstance(item, dict) else None
-    return name if isinstance(name, str) and loc[2:] != ("name",) else None
+    return f"waypoint {name}" if isinstance(name, str) and loc[2:] != ("name",) else None

@@ -11,7 +11,7 @@ import sys
 
 import typer
 
-from arsim.cli import export, fuel, paper, procedure, report, simulate
+from arsim.cli import export, fuel, paper, procedure, report, simulate, sweep
 from arsim.errors import ArsimUserError
 
 app = typer.Typer(
@@ -27,6 +27,8 @@ app.command("simulate")(simulate.simulate)
 app.command("paper")(paper.paper)
 app.command("export")(export.export)
 app.command("report")(report.report)
+app.add_typer(sweep.app, name="sweep")
+app.command("sweep-summary")(sweep.sweep_summary)
 
 
 @app.callback()

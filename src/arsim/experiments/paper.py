@@ -8,7 +8,6 @@ infeasible with its reason). Time and fuel are measured MAPt to MAPt, as in the 
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field, replace
@@ -19,19 +18,20 @@ import pandas as pd
 
 from arsim.airspace import Procedure, load_procedure
 from arsim.atc.ars import AircraftReinjectionSystem, ArsSettings
-from arsim.performance import PerformanceModel, co2_from_fuel, load_performance
-from arsim.sim import Batch, Scenario, Simulation, SimulationResult, summarize
-from arsim.units import NM
+from arsim.experiments.outcomes import (
+    SAVINGS_COLUMNS,
+    ars_outcome,
+    conventional_outcome,
+    fell_back,
+    savings_row,
+)
+from arsim.performance import PerformanceModel, load_performance
+from arsim.sim import Batch, Scenario, Simulation, SimulationResult
 
 EXAMPLE = (90.0, 4)
 """The paper's worked example: Ts = 90 s, 4 aircraft between the aborting one and the gap."""
 
-COLUMNS = [
-    "spacing_s", "aircraft_to_gap", "ars_feasible", "conventional_time_s", "ars_time_s",
-    "time_saving", "conventional_fuel_kg", "ars_fuel_kg", "fuel_saving", "fuel_saved_kg",
-    "co2_saved_kg", "ars_join_distance_nm", "ars_timing_error_s", "conflicts_involving_aborting",
-    "fallback_reason",
-]  # fmt: skip
+COLUMNS = ["spacing_s", "aircraft_to_gap", *SAVINGS_COLUMNS]
 
 
 @dataclass(frozen=True)
@@ -80,7 +80,7 @@ class PaperStudy:
             policy=policy,
             performance=performance,
             procedure=procedure,
-            until=_fell_back if stop_on_fallback else None,
+            until=fell_back if stop_on_fallback else None,
         )
 
     def simulate(
@@ -92,10 +92,6 @@ class PaperStudy:
         ).run()
 
 
-def _fell_back(result: SimulationResult) -> bool:
-    return result.clearance is not None and result.clearance.procedure != "ars"
-
-
 @dataclass(frozen=True)
 class Example:
     """The worked example's two runs, for the figures."""
@@ -104,65 +100,9 @@ class Example:
     ars: SimulationResult
 
 
-def conventional_outcome(result: SimulationResult) -> dict[str, Any]:
-    """The conventional missed approach of a run, MAPt to MAPt (time s, fuel kg).
-
-    The study flies it once per Ts (with k = the example's): the aborting aircraft's
-    conventional maneuver does not interact with the flow behind it, so it is the same
-    for every k (the tests check this).
-    """
-    s = summarize(result)
-    return {"time_s": s["mapt_to_mapt_s"], "fuel_kg": s["mapt_to_mapt_fuel_kg"]}
-
-
-def ars_outcome(result: SimulationResult) -> dict[str, Any]:
-    """ARS into the gap k aircraft behind, MAPt to MAPt, or why it is not feasible."""
-    k = result.scenario.aircraft_to_gap
-    if _fell_back(result):
-        reason = result.clearance.details.get("fallback_reason") if result.clearance else None
-        return {
-            "feasible": False, "time_s": math.nan, "fuel_kg": math.nan, "join_nm": math.nan,
-            "timing_error_s": math.nan, "conflicts": 0, "fallback_reason": reason,
-        }  # fmt: skip
-    s = summarize(result)
-    rein = s.get("reinjection")
-    a1 = result.scenario.missed_index
-    feasible = rein is not None and rein.get("aircraft_between") == k
-    return {
-        "feasible": feasible,
-        "time_s": s["mapt_to_mapt_s"] if feasible else math.nan,
-        "fuel_kg": s["mapt_to_mapt_fuel_kg"] if feasible else math.nan,
-        "join_nm": rein["reinjection_point"]["distance_to_threshold_m"] / NM
-        if rein is not None and feasible
-        else math.nan,
-        "timing_error_s": rein["timing_error_s"] if rein is not None and feasible else math.nan,
-        "conflicts": sum(
-            a1 in (c["aircraft_a"], c["aircraft_b"]) for c in s["separation"]["conflicts"]
-        ),
-        "fallback_reason": None if feasible else (s.get("fallback_reason") or "another gap"),
-    }
-
-
 def case_row(spacing_s: float, k: int, conv: dict[str, Any], ars: dict[str, Any]) -> dict[str, Any]:
-    """The table row of one (Ts, k): savings are fractions of the conventional figures."""
-    t_conv, f_conv, t_ars, f_ars = conv["time_s"], conv["fuel_kg"], ars["time_s"], ars["fuel_kg"]
-    return {
-        "spacing_s": spacing_s,
-        "aircraft_to_gap": k,
-        "ars_feasible": ars["feasible"],
-        "conventional_time_s": t_conv,
-        "ars_time_s": t_ars,
-        "time_saving": 1.0 - t_ars / t_conv,
-        "conventional_fuel_kg": f_conv,
-        "ars_fuel_kg": f_ars,
-        "fuel_saving": 1.0 - f_ars / f_conv,
-        "fuel_saved_kg": f_conv - f_ars,
-        "co2_saved_kg": float(co2_from_fuel(f_conv - f_ars)),
-        "ars_join_distance_nm": ars["join_nm"],
-        "ars_timing_error_s": ars["timing_error_s"],
-        "conflicts_involving_aborting": ars["conflicts"],
-        "fallback_reason": ars["fallback_reason"],
-    }
+    """The table row of one (Ts, k)."""
+    return {"spacing_s": spacing_s, "aircraft_to_gap": k, **savings_row(conv, ars)}
 
 
 Run = tuple[float, int | None]

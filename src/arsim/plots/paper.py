@@ -18,7 +18,7 @@ from arsim.sim.summary import trajectories
 from arsim.units import FPM, FT, KT, LB
 
 
-def _figure(**kwargs: Any) -> Any:
+def new_figure(**kwargs: Any) -> Any:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -53,7 +53,7 @@ def _aborting_track(result: SimulationResult) -> pd.DataFrame:
 
 def instant_comparison(conventional: SimulationResult, ars: SimulationResult) -> Any:
     """Altitude, vertical speed, forward speed, fuel flow, aggregated fuel: both procedures."""
-    fig = _figure(figsize=(9.0, 12.0))
+    fig = new_figure(figsize=(9.0, 12.0))
     axes = fig.subplots(5, 1, sharex=True)
     series = [("conventional", conventional, "tab:red"), ("ARS", ars, "tab:blue")]
     for name, res, color in series:
@@ -94,7 +94,7 @@ def instant_comparison(conventional: SimulationResult, ars: SimulationResult) ->
 
 def savings(table: pd.DataFrame, column: str, title: str) -> Any:
     """Normalised savings against the number of aircraft to the gap, one series per Ts."""
-    fig = _figure(figsize=(8.0, 5.0))
+    fig = new_figure(figsize=(8.0, 5.0))
     ax = fig.subplots()
     for ts, rows in table.groupby("spacing_s"):
         ok = rows[rows.ars_feasible]
@@ -116,7 +116,7 @@ def savings(table: pd.DataFrame, column: str, title: str) -> Any:
 
 def approach_3d(result: SimulationResult) -> Any:
     """The approach to the runway in 3D as the first aircraft flew it (20 km grid)."""
-    fig = _figure(figsize=(9.0, 7.0))
+    fig = new_figure(figsize=(9.0, 7.0))
     ax = fig.add_subplot(1, 1, 1, projection="3d")
     df = trajectories(result)
     first = df[df.aircraft == 0]

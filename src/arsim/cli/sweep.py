@@ -1,0 +1,141 @@
+"""``arsim sweep``: many cases from a spec on Dask; ``arsim sweep init``; ``arsim sweep-summary``.
+
+``arsim sweep SPEC.yaml --out DIR`` is ``arsim sweep run SPEC.yaml --out DIR``: the group
+runs ``run`` when its first word is not one of its commands.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+from rich.console import Console
+from rich.progress import (
+    BarColumn,
+    MofNCompleteColumn,
+    Progress,
+    TextColumn,
+    TimeElapsedColumn,
+    TimeRemainingColumn,
+)
+from typer.core import TyperGroup
+
+from arsim.atomic import atomic_write_bytes
+from arsim.errors import ArsimUserError
+
+
+class _RunByDefault(TyperGroup):
+    """A group whose default command is ``run`` (``arsim sweep SPEC`` runs SPEC)."""
+
+    def parse_args(self, ctx: Any, args: list[str]) -> list[str]:
+        help_words = {"--help", "-h"}
+        if args and args[0] not in self.commands and args[0] not in help_words:
+            args = ["run", *args]
+        return super().parse_args(ctx, args)
+
+
+app = typer.Typer(
+    cls=_RunByDefault,
+    no_args_is_help=True,
+    help="Sweep many missed-approach cases from a spec (arsim sweep SPEC.yaml --out DIR).",
+)
+
+
+@app.command("run")
+def run(
+    spec_file: Annotated[Path, typer.Argument(metavar="SPEC.yaml", help="The sweep spec.")],
+    out: Annotated[Path, typer.Option("--out", help="Directory of the Parquet dataset.")],
+    scheduler: Annotated[
+        str,
+        typer.Option(help="local (a LocalCluster), serial (no Dask), or a scheduler address."),
+    ] = "local",
+    workers: Annotated[
+        int | None, typer.Option(help="Worker processes of the local cluster (default: cores).")
+    ] = None,
+) -> None:
+    """Fly every case of SPEC.yaml (conventional and ARS) into DIR; rerun to resume."""
+    from arsim.sweep import load_spec, run_sweep
+
+    spec, base_dir = load_spec(spec_file)
+    err = Console(stderr=True)
+    with Progress(
+        TextColumn(f"arsim sweep {spec.name}"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TextColumn("cases"),
+        TimeElapsedColumn(),
+        TextColumn("ETA"),
+        TimeRemainingColumn(),
+        console=err,
+        transient=True,
+    ) as bar:
+        task = bar.add_task("cases", total=None)
+        results = run_sweep(
+            spec,
+            base_dir,
+            out,
+            scheduler=scheduler,
+            workers=workers,
+            progress=lambda done, total: bar.update(task, completed=done, total=total),
+        )
+    _summarize(results, out)
+
+
+@app.command("init")
+def init(
+    output: Annotated[
+        Path, typer.Option("--output", "-o", help="Where to write the example spec.")
+    ] = Path("sweep.yaml"),
+    force: Annotated[bool, typer.Option(help="Overwrite the file if it exists.")] = False,
+) -> None:
+    """Write a commented example spec (Málaga, a small Monte Carlo) that runs as it is."""
+    from arsim.sweep import EXAMPLE
+
+    if output.is_dir():
+        raise ArsimUserError(f"{output} is a directory", field="--output")
+    if output.exists() and not force:
+        raise ArsimUserError(f"{output} exists; --force overwrites it", field="--output")
+    if not output.parent.is_dir():
+        raise ArsimUserError(f"{output.parent} is not a directory", field="--output")
+    atomic_write_bytes(output, EXAMPLE.encode())
+    typer.echo(f"wrote {output}; run it with: arsim sweep {output} --out sweep-results")
+
+
+def sweep_summary(
+    directory: Annotated[Path, typer.Argument(metavar="DIR", help="An arsim sweep --out DIR.")],
+) -> None:
+    """Distributions of the savings, a histogram and a sensitivity table of a sweep's DIR."""
+    from arsim.sweep import read_results
+
+    if not directory.is_dir():
+        raise ArsimUserError(f"{directory} is not a directory", field="DIR")
+    _summarize(read_results(directory), directory)
+
+
+def _summarize(results: Any, out: Path) -> None:
+    """Write DIR/summary.* and print the headline figures."""
+    from arsim.sweep.summary import summarize_sweep, write_summary
+
+    written = write_summary(results, out)
+    s = summarize_sweep(results)
+    con = Console()
+    con.print(
+        f"{s['cases']} cases, ARS feasible in {s['ars_feasible']} "
+        f"({_pct(s['feasible_fraction'])}), {s['failed']} failed"
+    )
+    for key, label in (("time_saving", "time saving"), ("fuel_saving", "fuel saving")):
+        d = s[key]
+        con.print(
+            f"{label}: median {_pct(d['median'])} (5-95 %: {_pct(d['p5'])} - {_pct(d['p95'])})"
+        )
+    d = s["fuel_saved_kg"]
+    if d["median"] is not None:
+        con.print(
+            f"fuel saved: median {d['median']:.0f} kg (5-95 %: {d['p5']:.0f} - {d['p95']:.0f} kg)"
+        )
+    con.print(f"wrote {len(written)} files to {out}; see {out / 'summary.md'}")
+
+
+def _pct(fraction: float | None) -> str:
+    return "-" if fraction is None else f"{100 * fraction:.0f} %"

@@ -1,0 +1,151 @@
+"""A sweep spec expanded into its cases, and the cases dealt into chunks.
+
+Case ``c`` is draw ``d = c // G`` of grid point ``g = c % G`` (G grid points, in the
+order of the lists, the last parameter fastest). Its random parameters come from a
+generator seeded with (seed, d, g) alone, so a case is the same whatever else the sweep
+holds, however it is chunked, and whichever worker flies it. Chunk ``j`` is cases
+``j * chunk_size`` to ``(j + 1) * chunk_size - 1``.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+
+from arsim.errors import InputRangeError
+from arsim.performance import AircraftData
+from arsim.sim import Scenario
+from arsim.sweep.spec import WHOLE, Choice, Integers, Normal, Parameters, SweepSpec, Uniform
+
+PARAMETERS = tuple(Parameters.model_fields)
+"""The case columns that come from the spec's parameters, in their draw order."""
+CASE_COLUMNS = ("case", *PARAMETERS, "flow_seed")
+
+
+@dataclass(frozen=True)
+class Chunk:
+    """Cases flown as one batch and written as one result file."""
+
+    index: int
+    cases: pd.DataFrame
+
+    @property
+    def file_name(self) -> str:
+        return f"part-{self.index:05d}.parquet"
+
+
+def expand(spec: SweepSpec, aircraft: AircraftData | None = None) -> pd.DataFrame:
+    """Every case of the spec, one row each (columns ``CASE_COLUMNS``), validated.
+
+    ``aircraft``: the performance model's data, to check each mass against its envelope.
+    A case no scenario can be made of raises :class:`InputRangeError` naming the parameter.
+    """
+    params = spec.parameters
+    axes = {n: v for n in PARAMETERS if isinstance(v := getattr(params, n), list)}
+    grid = list(itertools.product(*axes.values())) or [()]
+    n_cases = len(grid) * spec.draws
+    columns: dict[str, list[float]] = {n: [] for n in CASE_COLUMNS}
+    for c in range(n_cases):
+        d, g = divmod(c, len(grid))
+        rng = np.random.default_rng([spec.seed, d, g])
+        point = dict(zip(axes, grid[g], strict=True))
+        columns["case"].append(c)
+        for name in PARAMETERS:
+            value = getattr(params, name)
+            if name in point:
+                rng.random()  # a grid value takes its place in the stream like a draw
+                columns[name].append(point[name])
+            else:
+                columns[name].append(_draw(value, rng))
+        columns["flow_seed"].append(int(rng.integers(2**32)))
+    df = pd.DataFrame(columns)
+    for name in ("case", *WHOLE, "flow_seed"):
+        df[name] = df[name].astype(np.int64)
+    _check(spec, df, aircraft)
+    return df
+
+
+def chunks(spec: SweepSpec, cases: pd.DataFrame) -> list[Chunk]:
+    """The cases in chunks of ``spec.chunk_size``, in case order."""
+    size = spec.chunk_size
+    return [
+        Chunk(j, cases.iloc[start : start + size].reset_index(drop=True))
+        for j, start in enumerate(range(0, len(cases), size))
+    ]
+
+
+def scenario(spec: SweepSpec, case: pd.Series, missed_approach: str, procedure: str) -> Scenario:
+    """The scenario of one case flown with ``missed_approach`` (conventional or ars)."""
+    mass = case["mass_kg"]
+    return Scenario(
+        procedure=procedure,
+        spacing_s=float(case["spacing_s"]),
+        aircraft_to_gap=int(case["aircraft_to_gap"]),
+        missed_approach=missed_approach,  # type: ignore[arg-type]
+        aircraft=spec.aircraft,
+        performance=spec.performance,
+        dt_s=spec.dt_s,
+        missed_index=int(case["missed_index"]),
+        after_gap=spec.after_gap,
+        mass_kg=None if mass is None or math.isnan(mass) else float(mass),
+        delta_temp_k=float(case["delta_temp_k"]),
+        t1_s=spec.t1_s,
+        spacing_jitter_s=float(case["spacing_jitter_s"]),
+        seed=int(case["flow_seed"]),
+    )
+
+
+def _draw(value: object, rng: np.random.Generator) -> float:
+    """One sample of a parameter (a constant is itself; None, the default mass, is NaN)."""
+    if value is None:
+        rng.random()  # keep the stream the same whether or not the mass is given
+        return math.nan
+    if isinstance(value, float):
+        rng.random()
+        return value
+    if isinstance(value, Uniform):
+        return float(rng.uniform(*value.uniform))
+    if isinstance(value, Normal):
+        mean, sd = value.normal
+        while True:
+            x = float(rng.normal(mean, sd))
+            if value.within is None or value.within[0] <= x <= value.within[1]:
+                return x
+    if isinstance(value, Integers):
+        low, high = value.integers
+        return float(rng.integers(low, high + 1))
+    if isinstance(value, Choice):
+        p = None if value.weights is None else np.asarray(value.weights) / sum(value.weights)
+        return float(rng.choice(np.asarray(value.choice), p=p))
+    raise TypeError(f"not a parameter: {value!r}")
+
+
+def _check(spec: SweepSpec, df: pd.DataFrame, aircraft: AircraftData | None) -> None:
+    """Every case makes a scenario; the first that does not names its parameter."""
+    checks = {
+        "spacing_s": df.spacing_s > 0,
+        "aircraft_to_gap": df.aircraft_to_gap >= 0,
+        "missed_index": df.missed_index >= 0,
+        "spacing_jitter_s": df.spacing_jitter_s >= 0,
+    }
+    if aircraft is not None:
+        mass = df.mass_kg
+        checks["mass_kg"] = mass.isna() | mass.between(aircraft.min_mass, aircraft.max_mass)
+    for name, ok in checks.items():
+        if not ok.all():
+            row = df[~ok].iloc[0]
+            envelope = (
+                f" ({aircraft.aircraft} envelope {aircraft.min_mass:.0f}-{aircraft.max_mass:.0f}"
+                " kg; bound a normal with within: [low, high])"
+                if name == "mass_kg" and aircraft is not None
+                else ""
+            )
+            raise InputRangeError(
+                f"case {int(row['case'])} draws {row[name]:g}, out of range{envelope}",
+                field=f"parameters.{name}",
+            )
+    scenario(spec, df.iloc[0], "ars", spec.procedure)  # the rest of Scenario's checks

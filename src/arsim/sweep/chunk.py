@@ -1,0 +1,91 @@
+"""One chunk of a sweep flown: every case twice (conventional, ARS) in one batch.
+
+This is what a Dask worker runs. It needs nothing but the spec, the chunk's cases and
+the directory the spec's relative paths start from; it returns the chunk's result table
+(one row per case) and writes nothing, so it runs the same on any worker.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+
+from arsim.airspace import load_procedure
+from arsim.atc.ars import AircraftReinjectionSystem, ArsSettings
+from arsim.experiments.outcomes import (
+    SAVINGS_COLUMNS,
+    ars_outcome,
+    conventional_outcome,
+    fell_back,
+    savings_row,
+)
+from arsim.performance import load_performance
+from arsim.sim import Batch, Simulation, SimulationResult
+from arsim.sweep.cases import CASE_COLUMNS, scenario
+from arsim.sweep.spec import SweepSpec
+
+RESULT_COLUMNS = [*CASE_COLUMNS, *SAVINGS_COLUMNS, "aircraft_between", "error"]
+"""One row per case: its parameters, then what its two runs measured."""
+TEXT_COLUMNS = ("fallback_reason", "error")
+"""Columns of text or None."""
+
+
+def resolve(spec: SweepSpec, base_dir: Path) -> tuple[str, Path | None]:
+    """The spec's procedure and BADA directory, relative paths taken from ``base_dir``."""
+    procedure = spec.procedure
+    if "/" in procedure or procedure.endswith((".yaml", ".yml")):
+        procedure = str(base_dir / procedure)
+    bada = None if spec.bada_dir is None else base_dir / spec.bada_dir
+    return procedure, bada
+
+
+def run_chunk(spec: SweepSpec, cases: pd.DataFrame, base_dir: Path) -> pd.DataFrame:
+    """The result rows (``RESULT_COLUMNS``) of the chunk's cases, flown in one batch.
+
+    ARS is offered the gaps of the flow (not the room behind its last aircraft, which a
+    real flow would fill) and a run that falls back stops there. A run that fails keeps
+    its case with the reason in ``error`` and NaN figures.
+    """
+    procedure_name, bada_dir = resolve(spec, base_dir)
+    performance = load_performance(spec.performance, spec.aircraft, bada_dir)
+    procedure = load_procedure(procedure_name)
+    ars = ArsSettings(t1_s=spec.t1_s, use_flow_end=False)
+    sims = []
+    for _, case in cases.iterrows():
+        for name in ("conventional", "ars"):
+            sims.append(
+                Simulation(
+                    scenario(spec, case, name, procedure_name),
+                    procedure=procedure,
+                    performance=performance,
+                    policy=AircraftReinjectionSystem(ars) if name == "ars" else None,
+                    until=fell_back if name == "ars" else None,
+                )
+            )
+    results = Batch(sims).run(strict=False)
+    rows = [
+        _row(case, results[2 * j], results[2 * j + 1])
+        for j, (_, case) in enumerate(cases.iterrows())
+    ]
+    df = pd.DataFrame(rows, columns=RESULT_COLUMNS)
+    types = {name: cases[name].dtype for name in CASE_COLUMNS}
+    return df.astype(
+        {**types, "conflicts_involving_aborting": "Int64", "aircraft_between": "Int64"}
+    )
+
+
+def _row(case: pd.Series, conv: SimulationResult, ars: SimulationResult) -> dict[str, Any]:
+    row: dict[str, Any] = {name: case[name] for name in CASE_COLUMNS}  # cast back by run_chunk
+    error = conv.error or ars.error
+    if error is not None:
+        row.update({name: math.nan for name in SAVINGS_COLUMNS})
+        row.update(ars_feasible=False, fallback_reason=None, aircraft_between=None, error=error)
+        return row
+    outcome = ars_outcome(ars, any_gap=True)
+    row.update(savings_row(conventional_outcome(conv), outcome))
+    row["aircraft_between"] = outcome["aircraft_between"]
+    row["error"] = None
+    return row

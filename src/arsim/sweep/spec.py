@@ -1,0 +1,246 @@
+"""The sweep spec: which scenarios a sweep flies, as a YAML file validated with pydantic.
+
+Every scenario parameter is a constant (``spacing_s: 90``), a list of values that is an
+axis of the grid (``spacing_s: [90, 120, 150]``), or a distribution each Monte Carlo draw
+samples: ``{uniform: [low, high]}``, ``{normal: [mean, sd]}`` (optionally
+``within: [low, high]``, drawn again until inside), ``{integers: [low, high]}`` (both
+included) or ``{choice: [a, b, ...]}`` (optionally ``weights``). The sweep's cases are
+every grid point times ``draws`` draws. ``arsim sweep init`` writes a commented example.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Annotated, Any, Literal
+
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, ValidationError, model_validator
+
+from arsim import specfile
+from arsim.errors import ArsimUserError
+
+
+class SweepSpecError(ArsimUserError):
+    """A sweep spec that cannot be used: names the file, the field and the reason."""
+
+
+class _Model(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+
+class Uniform(_Model):
+    """U(low, high)."""
+
+    uniform: tuple[float, float]
+
+    @model_validator(mode="after")
+    def _ordered(self) -> Uniform:
+        if not self.uniform[0] < self.uniform[1]:
+            raise ValueError("uniform: [low, high] needs low < high")
+        return self
+
+
+class Normal(_Model):
+    """N(mean, sd), drawn again while outside ``within`` when given."""
+
+    normal: tuple[float, float]
+    within: tuple[float, float] | None = None
+
+    @model_validator(mode="after")
+    def _valid(self) -> Normal:
+        mean, sd = self.normal
+        if not sd > 0:
+            raise ValueError("normal: [mean, sd] needs sd > 0")
+        if self.within is not None:
+            low, high = self.within
+            if not low < high:
+                raise ValueError("within: [low, high] needs low < high")
+            if not low - 3 * sd <= mean <= high + 3 * sd:
+                raise ValueError("within: [low, high] is more than 3 sd from the mean")
+        return self
+
+
+class Integers(_Model):
+    """A whole number from low to high, both included, each as likely."""
+
+    integers: tuple[int, int]
+
+    @model_validator(mode="after")
+    def _ordered(self) -> Integers:
+        if not self.integers[0] <= self.integers[1]:
+            raise ValueError("integers: [low, high] needs low <= high")
+        return self
+
+
+class Choice(_Model):
+    """One of the values, with the given weights (default: each as likely)."""
+
+    choice: list[float] = Field(min_length=1)
+    weights: list[float] | None = None
+
+    @model_validator(mode="after")
+    def _weights(self) -> Choice:
+        if self.weights is not None:
+            if len(self.weights) != len(self.choice):
+                raise ValueError("weights needs one weight per value of choice")
+            if any(not w >= 0 for w in self.weights) or not sum(self.weights) > 0:
+                raise ValueError("weights must be 0 or more, and not all 0")
+        return self
+
+
+Distribution = Uniform | Normal | Integers | Choice
+ParameterValue = float | list[float] | Distribution
+_KEYS: dict[str, type[BaseModel]] = {
+    "uniform": Uniform,
+    "normal": Normal,
+    "integers": Integers,
+    "choice": Choice,
+}
+_FORMS = (
+    "a number, a list of values (a grid axis), or one of {uniform: [low, high]}, "
+    "{normal: [mean, sd]}, {integers: [low, high]}, {choice: [values]}"
+)
+
+
+def _parameter(value: Any) -> Any:
+    """Pick the form of a parameter by its shape, so a mistake gets one plain message."""
+    if isinstance(value, bool):
+        raise ValueError(f"must be {_FORMS}")
+    if isinstance(value, int | float):
+        return float(value)
+    if isinstance(value, list):
+        if not value or not all(isinstance(v, int | float) and not isinstance(v, bool)
+                                for v in value):  # fmt: skip
+            raise ValueError("a list of values must be a non-empty list of numbers")
+        return [float(v) for v in value]
+    if isinstance(value, dict):
+        kinds = [k for k in _KEYS if k in value]
+        if len(kinds) != 1:
+            raise ValueError(f"must be {_FORMS}")
+        return _KEYS[kinds[0]].model_validate(value)
+    raise ValueError(f"must be {_FORMS}")
+
+
+Parameter = Annotated[ParameterValue, BeforeValidator(_parameter)]
+WHOLE = ("aircraft_to_gap", "missed_index")
+"""Parameters that are whole numbers."""
+
+
+class Parameters(_Model):
+    """What varies from case to case (units in the names; see the module for the forms)."""
+
+    spacing_s: Parameter = 90.0
+    """Spacing Ts between arrivals, s."""
+    aircraft_to_gap: Parameter = 4.0
+    """k: aircraft between the aborting one and the gap."""
+    missed_index: Parameter = 2.0
+    """Which aircraft aborts: the number of aircraft that land before it."""
+    mass_kg: Parameter | None = None
+    """Mass of every aircraft of the flow, kg (default: the model's reference mass)."""
+    delta_temp_k: Parameter = 0.0
+    """ISA temperature offset, K."""
+    spacing_jitter_s: Parameter = 0.0
+    """Each aircraft enters an extra U(0, J) s after its predecessor, s."""
+
+    @model_validator(mode="after")
+    def _whole_numbers(self) -> Parameters:
+        for name in WHOLE:
+            value = getattr(self, name)
+            values = (
+                [value] if isinstance(value, float)
+                else value if isinstance(value, list)
+                else value.choice if isinstance(value, Choice)
+                else None
+            )  # fmt: skip
+            if isinstance(value, Uniform | Normal) or (
+                values is not None and any(v != int(v) for v in values)
+            ):
+                raise ValueError(
+                    f"{name} takes whole numbers: a number, a list, {{integers: [low, high]}} "
+                    "or {choice: [values]}"
+                )
+        return self
+
+
+class SweepSpec(_Model):
+    """A sweep: the model and procedure, the parameters, the draws and their seed."""
+
+    name: str = Field("sweep", pattern=r"^[A-Za-z0-9_.-]{1,64}$")
+    procedure: str = "lemg-rwy13"
+    """Bundled procedure name, or a procedure file (relative to the spec's directory)."""
+    aircraft: str = "A320"
+    performance: Literal["bada3", "openap"] = "bada3"
+    bada_dir: str | None = None
+    """Directory of BADA 3 files (relative to the spec's directory); default: demo data."""
+    seed: int = Field(0, ge=0)
+    draws: int = Field(1, ge=1, le=1_000_000)
+    """Monte Carlo draws per grid point."""
+    chunk_size: int = Field(20, ge=1, le=10_000)
+    """Cases per chunk: flown as one batch, written as one result file."""
+    dt_s: float = Field(1.0, gt=0, le=1.0)
+    t1_s: float = Field(240.0, ge=0)
+    after_gap: int = Field(3, ge=1)
+    """Aircraft of the flow behind the gap."""
+    parameters: Parameters = Field(default_factory=Parameters)
+
+    def fingerprint(self) -> str:
+        """The spec as canonical JSON: two specs with the same fingerprint fly the same cases."""
+        return json.dumps(self.model_dump(mode="json"), sort_keys=True)
+
+
+def validate_spec(data: dict[str, Any], source: str) -> SweepSpec:
+    """The validated spec, or its first mistake as one SweepSpecError line."""
+    try:
+        return SweepSpec.model_validate(data)
+    except ValidationError as exc:
+        field, reason = specfile.first_error(exc, SweepSpec)
+        raise SweepSpecError(reason, source=source, field=field or None) from None
+
+
+def load_spec(path: Path) -> tuple[SweepSpec, Path]:
+    """Read and validate a sweep spec; also returns the directory its paths are relative to."""
+    source = str(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise SweepSpecError("no such file", source=source) from None
+    except IsADirectoryError:
+        raise SweepSpecError("is a directory, not a sweep spec", source=source) from None
+    except UnicodeDecodeError:
+        raise SweepSpecError("not a text file (UTF-8 expected)", source=source) from None
+    except OSError as exc:
+        raise SweepSpecError(exc.strerror or str(exc), source=source) from None
+    data = specfile.parse_yaml(
+        text, source, kind="a sweep spec (procedure: ..., parameters: ...)", error=SweepSpecError
+    )
+    return validate_spec(data, source), path.resolve().parent
+
+
+EXAMPLE = """\
+# arsim sweep spec: a small Monte Carlo of missed approaches at Malaga RWY 13.
+# Run it with:  arsim sweep sweep.yaml --out sweep-results
+#
+# Each parameter is a constant (90), a list of values that is an axis of the grid
+# ([90, 120, 150]), or a distribution sampled at every draw:
+#   {uniform: [low, high]}     {normal: [mean, sd], within: [low, high]}
+#   {integers: [low, high]}    {choice: [a, b, c], weights: [1, 2, 1]}
+# The cases are every grid point times `draws` draws; every case flies the flow twice,
+# once with the conventional missed approach and once with ARS.
+name: malaga-monte-carlo
+procedure: lemg-rwy13     # a bundled procedure, or a procedure file
+aircraft: A320
+performance: bada3        # bada3 (pyBADA's demo data unless bada_dir) or openap
+bada_dir: null            # your BADA 3 directory (relative to this file)
+seed: 2026                # the same spec and seed give bit-identical results
+draws: 40                 # Monte Carlo draws per grid point
+chunk_size: 10            # cases per result file (a rerun skips finished chunks)
+t1_s: 240                 # ARS reinjects no closer than T1 behind the aborting aircraft
+parameters:
+  spacing_s: {choice: [90, 120, 150, 180]}       # spacing Ts between arrivals, s
+  aircraft_to_gap: {integers: [2, 6]}            # k, aircraft between it and the gap
+  missed_index: {integers: [0, 4]}               # aircraft landing before the one aborting
+  mass_kg: {normal: [58000, 3000], within: [50000, 66000]}
+  delta_temp_k: {normal: [0, 8]}                 # ISA temperature offset, K
+  spacing_jitter_s: 20                           # extra entry spacing U(0, 20) s
+"""
+"""The commented example ``arsim sweep init`` writes (it runs as it is)."""

@@ -1,0 +1,231 @@
+"""What a sweep found: savings distributions, feasibility, fallback reasons, sensitivity.
+
+Input is the sweep's result table (one row per case, ``arsim.sweep.chunk.RESULT_COLUMNS``).
+A case whose ``error`` is set failed and counts only in ``cases`` and ``failed``; a case
+is feasible when ARS could reinject it (``ars_feasible``), and only feasible cases have
+savings. Savings fractions stay fractions (0..1) in the JSON and the CSV; the Markdown
+report and the figure show them in %.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import pandas as pd
+
+from arsim.atomic import atomic_write_bytes
+from arsim.plots.paper import new_figure, save
+from arsim.sweep.cases import PARAMETERS
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+
+SAVINGS = ("time_saving", "fuel_saving", "fuel_saved_kg", "co2_saved_kg")
+_COLUMNS = (*PARAMETERS, "ars_feasible", *SAVINGS, "fallback_reason", "error")
+SENSITIVITY_COLUMNS = [
+    "parameter", "spearman_fuel_saving", "spearman_time_saving", "feasible_fraction_low",
+    "feasible_fraction_high", "fuel_saving_median_low", "fuel_saving_median_high",
+]  # fmt: skip
+_PREFIX = re.compile(r"^gap behind aircraft \d+(, \w+ downwind)?: ")
+_NUMBER = re.compile(r"\d+(\.\d+)?")
+
+
+def _prepare(results: pd.DataFrame) -> tuple[pd.DataFrame, np.ndarray, np.ndarray]:
+    """The table with every needed column, and the masks of non-failed and feasible rows."""
+    df = results.reindex(columns=list(dict.fromkeys([*results.columns, *_COLUMNS])))
+    ok = df["error"].isna().to_numpy(bool)
+    feasible = df["ars_feasible"].astype("boolean").fillna(False).to_numpy(bool) & ok
+    return df, ok, feasible
+
+
+def _num(value: Any) -> float | None:
+    """A plain float, or None for NaN / missing."""
+    return None if value is None or pd.isna(value) else float(value)
+
+
+def _stats(values: pd.Series) -> dict[str, float | None]:
+    """Median, 5th and 95th percentiles and mean of ``values`` (NaN ignored), in its units."""
+    v = values.to_numpy(float)
+    v = v[~np.isnan(v)]
+    if v.size == 0:
+        return dict.fromkeys(("median", "p5", "p95", "mean"))
+    p5, median, p95 = np.percentile(v, [5.0, 50.0, 95.0])
+    return {"median": float(median), "p5": float(p5), "p95": float(p95), "mean": float(v.mean())}
+
+
+def reason_class(reason: str) -> str:
+    """A fallback reason without the gaps' prefixes and numbers (N), its parts deduplicated."""
+    parts = (_NUMBER.sub("N", _PREFIX.sub("", p.strip())) for p in reason.split(";"))
+    return "; ".join(dict.fromkeys(parts))
+
+
+def summarize_sweep(results: pd.DataFrame) -> dict[str, Any]:
+    """Counts, feasible fraction and savings distributions (fractions, kg) of a sweep, as JSON.
+
+    Savings statistics are over feasible cases; ``expected_per_missed_approach`` is the
+    mean fuel and CO2 saved (kg) over all non-failed cases, an infeasible case saving 0.
+    """
+    df, ok, feasible = _prepare(results)
+    n_ok = int(ok.sum())
+    expected = {}
+    for col in ("fuel_saved_kg", "co2_saved_kg"):
+        saved = np.where(feasible, df[col].to_numpy(float), 0.0)[ok]
+        expected[col] = _num(np.nanmean(saved)) if np.isfinite(saved).any() else None
+    reasons = df.loc[ok, "fallback_reason"].dropna().astype(str).map(reason_class)
+    return {
+        "cases": len(df),
+        "failed": int((~ok).sum()),
+        "ars_feasible": int(feasible.sum()),
+        "feasible_fraction": float(feasible.sum() / n_ok) if n_ok else None,
+        **{col: _stats(df.loc[feasible, col]) for col in SAVINGS},
+        "expected_per_missed_approach": expected,
+        "fallback_reasons": {str(k): int(v) for k, v in reasons.value_counts().items()},
+        "varied": _varied(df),
+    }
+
+
+def _varied(df: pd.DataFrame) -> list[str]:
+    """The PARAMETERS with more than one distinct value (NaN, the default, counts as one)."""
+    return [p for p in PARAMETERS if df[p].nunique(dropna=False) > 1]
+
+
+def _spearman(x: pd.Series, y: pd.Series) -> float:
+    """Spearman rank correlation of ``x`` and ``y`` over rows where both are set, else NaN."""
+    both = x.notna() & y.notna()
+    x, y = x[both].astype(float), y[both].astype(float)
+    if len(x) < 3 or x.nunique() < 2 or y.nunique() < 2:
+        return math.nan
+    return float(x.corr(y, method="spearman"))
+
+
+def _median(values: pd.Series) -> float:
+    return float(values.median()) if values.notna().any() else math.nan
+
+
+def sensitivity(results: pd.DataFrame) -> pd.DataFrame:
+    """Per varied parameter: Spearman ρ with the savings, feasible fraction and median by half.
+
+    Spearman ρ is over feasible cases; the halves split the non-failed cases at the
+    parameter's median (low: <= median, high: > median); fractions are 0..1, NaN if empty.
+    """
+    df, ok, feasible = _prepare(results)
+    rows = []
+    f = df.loc[feasible]
+    for p in _varied(df):
+        x = df[p].astype(float)
+        median = x[ok].median()
+        low, high = (x <= median).to_numpy(bool) & ok, (x > median).to_numpy(bool) & ok
+        rows.append(
+            {
+                "parameter": p,
+                "spearman_fuel_saving": _spearman(x[feasible], f["fuel_saving"]),
+                "spearman_time_saving": _spearman(x[feasible], f["time_saving"]),
+                "feasible_fraction_low": feasible[low].mean() if low.any() else math.nan,
+                "feasible_fraction_high": feasible[high].mean() if high.any() else math.nan,
+                "fuel_saving_median_low": _median(df.loc[low & feasible, "fuel_saving"]),
+                "fuel_saving_median_high": _median(df.loc[high & feasible, "fuel_saving"]),
+            }
+        )
+    return pd.DataFrame(rows, columns=SENSITIVITY_COLUMNS)
+
+
+def histogram_figure(results: pd.DataFrame) -> Figure:
+    """Histograms of time saving (%), fuel saving (%) and CO2 saved (kg) over feasible cases."""
+    df, _, feasible = _prepare(results)
+    fig = new_figure(figsize=(13.0, 4.2))
+    axes = fig.subplots(1, 3)
+    panels = [
+        ("time_saving", 100.0, "time saving", "%", 1),
+        ("fuel_saving", 100.0, "fuel saving", "%", 1),
+        ("co2_saved_kg", 1.0, "CO2 saved", "kg", 0),
+    ]
+    for ax, (col, scale, label, unit, digits) in zip(axes, panels, strict=True):
+        v = scale * df.loc[feasible, col].to_numpy(float)
+        v = v[np.isfinite(v)]
+        ax.set_title(f"{label}: {v.size} feasible of {len(df)} cases")
+        ax.set_xlabel(f"{label} ({unit})")
+        ax.set_ylabel("cases")
+        ax.grid(True, lw=0.3)
+        if v.size == 0:
+            ax.text(0.5, 0.5, "no feasible case", ha="center", va="center", transform=ax.transAxes)
+            continue
+        bins = int(np.clip(2.0 * np.sqrt(v.size), 5, 50))
+        ax.hist(v, bins=bins, color="tab:blue", alpha=0.75, edgecolor="white")
+        p5, median, p95 = np.percentile(v, [5.0, 50.0, 95.0])
+        for x, ls, name in ((median, "-", "median"), (p5, "--", "5 %"), (p95, ":", "95 %")):
+            ax.axvline(
+                x,
+                color="black" if ls == "-" else "tab:red",
+                lw=1.2,
+                ls=ls,
+                label=f"{name}: {x:.{digits}f} {unit}",
+            )
+        ax.legend(fontsize=8)
+    return fig
+
+
+def _fmt(value: Any, digits: int = 1, scale: float = 1.0) -> str:
+    """``value * scale`` rounded to ``digits``, or "-" for None / NaN."""
+    return "-" if value is None or pd.isna(value) else f"{scale * float(value):.{digits}f}"
+
+
+def summary_markdown(summary: dict[str, Any], table: pd.DataFrame) -> str:
+    """A Markdown report of a sweep's summary (savings in % and kg) and sensitivity table."""
+    s = summary
+    lines = [
+        "# Sweep summary",
+        "",
+        f"{s['cases']} cases, {s['failed']} failed, {s['ars_feasible']} ARS feasible "
+        f"(feasible fraction {_fmt(s['feasible_fraction'], 1, 100.0)} %).",
+        "",
+        "| saving (feasible cases) | median | 5 % | 95 % | mean |",
+        "|---|---:|---:|---:|---:|",
+    ]
+    labels = [("time saving (%)", 100.0, 1), ("fuel saving (%)", 100.0, 1)]
+    labels += [("fuel saved (kg)", 1.0, 0), ("CO2 saved (kg)", 1.0, 0)]
+    for col, (label, scale, digits) in zip(SAVINGS, labels, strict=True):
+        row = [_fmt(s[col][k], digits, scale) for k in ("median", "p5", "p95", "mean")]
+        lines.append(f"| {label} | {' | '.join(row)} |")
+    e = s["expected_per_missed_approach"]
+    lines += [
+        "",
+        f"Expected saving per missed approach (infeasible cases save 0): "
+        f"{_fmt(e['fuel_saved_kg'], 0)} kg fuel, {_fmt(e['co2_saved_kg'], 0)} kg CO2.",
+        "",
+        "## Fallback reasons",
+        "",
+        *([f"- {n} × {r}" for r, n in s["fallback_reasons"].items()] or ["none"]),
+        "",
+        "## Sensitivity",
+        "",
+        "Spearman ρ over feasible cases; halves split at the parameter's median.",
+        "",
+        "| parameter | ρ fuel saving | ρ time saving | feasible low (%) | feasible high (%) "
+        "| fuel saving low (%) | fuel saving high (%) |",
+        "|---|---:|---:|---:|---:|---:|---:|",
+    ]
+    for r in table.itertuples(index=False):
+        cells = [_fmt(r.spearman_fuel_saving, 2), _fmt(r.spearman_time_saving, 2)]
+        cells += [_fmt(getattr(r, c), 1, 100.0) for c in SENSITIVITY_COLUMNS[3:]]
+        lines.append(f"| {r.parameter} | {' | '.join(cells)} |")
+    return "\n".join(lines) + "\n"
+
+
+def write_summary(results: pd.DataFrame, out_dir: Path) -> list[Path]:
+    """Write summary.json, summary.md, sensitivity.csv and savings_histogram.png/.pdf."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    summary = summarize_sweep(results)
+    table = sensitivity(results)
+    text = json.dumps(summary, indent=2, allow_nan=False, ensure_ascii=False) + "\n"
+    paths = [
+        atomic_write_bytes(out_dir / "summary.json", text.encode()),
+        atomic_write_bytes(out_dir / "summary.md", summary_markdown(summary, table).encode()),
+        atomic_write_bytes(out_dir / "sensitivity.csv", table.to_csv(index=False).encode()),
+    ]
+    return paths + save(histogram_figure(results), out_dir / "savings_histogram")

@@ -1,0 +1,187 @@
+"""Sweeps: the spec, its cases, Dask against serial, and resuming a killed sweep."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pandas as pd
+import pytest
+import yaml
+
+from arsim.cli import main
+from arsim.errors import ArsimUserError
+from arsim.sweep import EXAMPLE, expand, load_spec, read_results, run_chunk, run_sweep
+from arsim.sweep.spec import validate_spec
+
+SMALL = """\
+name: small
+seed: 11
+draws: 4
+chunk_size: 2
+parameters:
+  spacing_s: [90, 150]
+  aircraft_to_gap: {integers: [3, 5]}
+  missed_index: {choice: [1, 2]}
+  mass_kg: {normal: [58000, 3000], within: [52000, 64000]}
+  delta_temp_k: {uniform: [-10, 10]}
+  spacing_jitter_s: 10
+"""
+
+
+@pytest.fixture(scope="module")
+def small_spec(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    path = tmp_path_factory.mktemp("spec") / "small.yaml"
+    path.write_text(SMALL)
+    return path
+
+
+@pytest.fixture(scope="module")
+def serial(small_spec: Path, tmp_path_factory: pytest.TempPathFactory) -> pd.DataFrame:
+    spec, base = load_spec(small_spec)
+    return run_sweep(spec, base, tmp_path_factory.mktemp("serial"), scheduler="serial")
+
+
+def _cli(args: list[str]) -> int:
+    with pytest.raises(SystemExit) as stop:
+        main(args)
+    return int(stop.value.code or 0)
+
+
+def test_cases_are_fixed_by_seed_and_place_not_by_the_rest_of_the_sweep() -> None:
+    spec = validate_spec(yaml.safe_load(SMALL), "small")
+    cases = expand(spec)
+    assert len(cases) == 8 and cases.case.tolist() == list(range(8))
+    assert cases.spacing_s.tolist() == [90.0, 150.0] * 4
+    assert cases.aircraft_to_gap.between(3, 5).all() and cases.missed_index.isin([1, 2]).all()
+    assert cases.mass_kg.between(52000, 64000).all() and cases.delta_temp_k.abs().max() <= 10
+    pd.testing.assert_frame_equal(cases, expand(spec))
+    more = expand(spec.model_copy(update={"draws": 6}))
+    pd.testing.assert_frame_equal(more.iloc[:8], cases)  # more draws only append cases
+    other = expand(spec.model_copy(update={"seed": 12}))
+    assert not other.mass_kg.equals(cases.mass_kg)
+
+
+def test_local_cluster_of_two_workers_equals_serial(
+    small_spec: Path, serial: pd.DataFrame, tmp_path: Path
+) -> None:
+    spec, base = load_spec(small_spec)
+    seen: list[tuple[int, int]] = []
+    dask = run_sweep(spec, base, tmp_path, workers=2, progress=lambda d, t: seen.append((d, t)))
+    pd.testing.assert_frame_equal(dask, serial)  # bit-identical, not approximately
+    assert seen[0] == (0, 8) and seen[-1] == (8, 8) and len(seen) == 5
+    assert sorted(p.name for p in (tmp_path / "results").iterdir()) == [
+        f"part-0000{i}.parquet" for i in range(4)
+    ]
+    dataset = pd.read_parquet(tmp_path / "results")  # one Parquet dataset
+    assert sorted(dataset.case) == list(range(8))
+
+
+def test_the_sweep_measures_what_single_runs_measure(serial: pd.DataFrame) -> None:
+    assert serial.error.isna().all() and serial.ars_feasible.sum() >= 4
+    ok = serial[serial.ars_feasible]
+    assert ((ok.fuel_saving > 0.4) & (ok.fuel_saving < 0.95)).all()
+    assert (ok.ars_timing_error_s.abs() < 2.0).all()
+    assert (serial.conventional_time_s > 2000).all()
+    spec = validate_spec(yaml.safe_load(SMALL), "small")
+    again = run_chunk(spec, expand(spec).iloc[[5]].reset_index(drop=True), Path("."))
+    stored = serial.iloc[[5]].reset_index(drop=True)
+    text = {c: stored[c].dtype for c in ("fallback_reason", "error")}  # as Parquet reads them
+    pd.testing.assert_frame_equal(again.astype(text), stored)
+
+
+def test_a_killed_sweep_resumes_to_the_same_dataset(
+    small_spec: Path, serial: pd.DataFrame, tmp_path: Path
+) -> None:
+    out = tmp_path / "run"
+    cmd = [sys.executable, "-m", "arsim", "sweep", str(small_spec), "--out", str(out),
+           "--scheduler", "serial"]  # fmt: skip
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 120
+    while not list(out.glob("results/part-*.parquet")) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait()
+    first = sorted(p.name for p in out.glob("results/part-*.parquet"))
+    assert 1 <= len(first) < 4
+    assert _cli(["sweep", str(small_spec), "--out", str(out), "--scheduler", "serial"]) == 0
+    resumed = read_results(out)
+    pd.testing.assert_frame_equal(resumed, serial)
+    assert not resumed.case.duplicated().any()
+    assert not list(out.glob("results/.*.tmp"))
+    assert (out / "summary.json").is_file() and (out / "savings_histogram.png").is_file()
+
+
+def test_another_spec_is_refused_in_the_same_directory(
+    small_spec: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    spec, base = load_spec(small_spec)
+    run_sweep(spec.model_copy(update={"draws": 1}), base, tmp_path, scheduler="serial")
+    other = tmp_path / "other.yaml"
+    other.write_text(SMALL.replace("seed: 11", "seed: 12"))
+    assert _cli(["sweep", str(other), "--out", str(tmp_path), "--scheduler", "serial"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and "--out" in err and "another sweep" in err
+
+
+@pytest.mark.parametrize(
+    ("change", "field"),
+    [
+        ("  mass_kg: {normal: [58000]}", "parameters.mass_kg"),
+        ("  aircraft_to_gap: {uniform: [1, 3]}", "parameters"),
+        ("  mass_kg: {uniform: [60000, 90000]}", "parameters.mass_kg"),
+        ("  spacing_s: {gauss: 3}", "parameters.spacing_s"),
+        ("  spacing_s: true", "parameters.spacing_s"),
+        ("  wind_kt: 10", "parameters.wind_kt"),
+    ],
+)
+def test_a_bad_spec_is_one_line_naming_its_field(
+    change: str, field: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    lines = [ln for ln in SMALL.splitlines() if not ln.startswith(change.split(":")[0] + ":")]
+    path = tmp_path / "bad.yaml"
+    path.write_text("\n".join([*lines, change]) + "\n")
+    assert _cli(["sweep", str(path), "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("error: ") and err.count("\n") == 0 and field in err
+    assert not (tmp_path / "out").exists()
+
+
+def test_bad_options_are_refused(small_spec: Path, tmp_path: Path) -> None:
+    spec, base = load_spec(small_spec)
+    with pytest.raises(ArsimUserError, match="--workers"):
+        run_sweep(spec, base, tmp_path / "a", workers=0)
+    with pytest.raises(ArsimUserError, match="--workers"):
+        run_sweep(spec, base, tmp_path / "b", scheduler="tcp://127.0.0.1:9", workers=2)
+    with pytest.raises(ArsimUserError, match="--scheduler: cannot reach"):
+        run_sweep(spec, base, tmp_path / "c", scheduler="tcp://127.0.0.1:9", connect_timeout_s=1)
+    (tmp_path / "file").write_text("")
+    with pytest.raises(ArsimUserError, match="not a directory"):
+        run_sweep(spec, base, tmp_path / "file", scheduler="serial")
+
+
+def test_init_writes_the_example_that_runs_as_it_is(tmp_path: Path) -> None:
+    path = tmp_path / "sweep.yaml"
+    assert _cli(["sweep", "init", "-o", str(path)]) == 0
+    assert path.read_text() == EXAMPLE and EXAMPLE.count("#") > 10
+    assert _cli(["sweep", "init", "-o", str(path)]) == 2  # no silent overwrite
+    spec, base = load_spec(path)
+    cases = expand(spec)
+    assert len(cases) == 40 and cases.drop(columns="spacing_jitter_s").nunique().min() > 1
+    rows = run_chunk(spec, cases.iloc[:2], base)
+    assert rows.error.isna().all() and len(rows) == 2
+
+
+def test_sweep_summary_of_a_directory(
+    small_spec: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    spec, base = load_spec(small_spec)
+    run_sweep(spec.model_copy(update={"draws": 1}), base, tmp_path, scheduler="serial")
+    assert _cli(["sweep-summary", str(tmp_path)]) == 0
+    assert "fuel saving: median" in capsys.readouterr().out
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert summary["cases"] == 2
+    assert _cli(["sweep-summary", str(tmp_path / "nothing")]) == 2

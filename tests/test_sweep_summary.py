@@ -1,0 +1,196 @@
+"""The sweep summary on small hand-made result tables, checked against hand computations."""
+
+import json
+import math
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from arsim.sweep.summary import (
+    PARAMETERS,
+    histogram_figure,
+    reason_class,
+    sensitivity,
+    summarize_sweep,
+    summary_markdown,
+    write_summary,
+)
+
+NAN = math.nan
+CLOSE = "gap behind aircraft {}, {} downwind: too close: even the nearest join is reached {} s after the ghost"  # noqa: E501
+LIMIT = "gap behind aircraft {}: ghost not yet past the search limit TOLSU"
+
+
+def _table(rows: list[dict]) -> pd.DataFrame:
+    """Result rows with default parameters: only what a test sets varies."""
+    base = {
+        "case": 0,
+        "spacing_s": 120.0,
+        "aircraft_to_gap": 3,
+        "missed_index": 0,
+        "mass_kg": NAN,
+        "delta_temp_k": 0.0,
+        "spacing_jitter_s": 0.0,
+        "flow_seed": 1,
+        "ars_feasible": True,
+        "time_saving": NAN,
+        "fuel_saving": NAN,
+        "fuel_saved_kg": NAN,
+        "co2_saved_kg": NAN,
+        "fallback_reason": None,
+        "error": None,
+    }
+    filled = [{**base, "case": i, "flow_seed": 10 + i, **r} for i, r in enumerate(rows)]
+    return pd.DataFrame(filled, columns=list(base)).astype({"ars_feasible": bool})
+
+
+def _ok(saving: float, saved_kg: float, **kw: object) -> dict:
+    return {
+        "time_saving": saving + 0.1,
+        "fuel_saving": saving,
+        "fuel_saved_kg": saved_kg,
+        "co2_saved_kg": 3.16 * saved_kg,
+        **kw,
+    }
+
+
+def _no(reason: str, **kw: object) -> dict:
+    return {"ars_feasible": False, "fallback_reason": reason, **kw}
+
+
+@pytest.fixture
+def results() -> pd.DataFrame:
+    return _table(
+        [
+            _ok(0.5, 100.0, aircraft_to_gap=2),
+            _ok(0.6, 200.0, aircraft_to_gap=3),
+            _ok(0.7, 300.0, aircraft_to_gap=4),
+            _no(CLOSE.format(4, "right", 8) + "; " + CLOSE.format(4, "left", 9), aircraft_to_gap=5),
+            _no(LIMIT.format(6), aircraft_to_gap=6),
+            _no(LIMIT.format(7), aircraft_to_gap=7),
+            {"ars_feasible": False, "error": "boom", "aircraft_to_gap": 8},
+        ]
+    )
+
+
+def test_counts_and_savings(results: pd.DataFrame) -> None:
+    s = summarize_sweep(results)
+    assert (s["cases"], s["failed"], s["ars_feasible"]) == (7, 1, 3)
+    assert s["feasible_fraction"] == pytest.approx(3 / 6)  # the failed case is left out
+    fuel = s["fuel_saving"]
+    assert fuel["median"] == pytest.approx(0.6)
+    assert fuel["mean"] == pytest.approx(0.6)
+    assert fuel["p5"] == pytest.approx(0.5 + 0.05 * 2 * 0.1)  # linear: 0.51
+    assert fuel["p95"] == pytest.approx(0.69)
+    assert s["time_saving"]["median"] == pytest.approx(0.7)
+    assert s["fuel_saved_kg"]["median"] == pytest.approx(200.0)
+    assert s["co2_saved_kg"]["p95"] == pytest.approx(3.16 * 290.0)
+    # 600 kg saved over 6 non-failed cases, the 3 infeasible saving 0
+    expected = s["expected_per_missed_approach"]
+    assert expected["fuel_saved_kg"] == pytest.approx(100.0)
+    assert expected["co2_saved_kg"] == pytest.approx(316.0)
+
+
+def test_fallback_reasons_grouped_without_numbers(results: pd.DataFrame) -> None:
+    reasons = summarize_sweep(results)["fallback_reasons"]
+    assert reasons == {
+        "ghost not yet past the search limit TOLSU": 2,
+        "too close: even the nearest join is reached N s after the ghost": 1,
+    }
+    assert reason_class(CLOSE.format(2, "left", 108)) == reason_class(CLOSE.format(9, "right", 4))
+
+
+def test_varied_lists_only_varied_parameters(results: pd.DataFrame) -> None:
+    assert summarize_sweep(results)["varied"] == ["aircraft_to_gap"]
+    two = results.assign(mass_kg=[NAN, 60000.0, *[NAN] * 5], delta_temp_k=range(7))
+    assert summarize_sweep(two)["varied"] == ["aircraft_to_gap", "mass_kg", "delta_temp_k"]
+    assert "flow_seed" not in PARAMETERS  # varies in every table, never listed
+
+
+def test_sensitivity_of_a_monotonic_parameter(results: pd.DataFrame) -> None:
+    table = sensitivity(results).set_index("parameter")
+    assert list(table.index) == ["aircraft_to_gap"]
+    row = table.loc["aircraft_to_gap"]
+    assert row.spearman_fuel_saving == pytest.approx(1.0)
+    assert row.spearman_time_saving == pytest.approx(1.0)
+    # non-failed k = 2..7, median 4.5: low half 2, 3, 4 (all feasible), high 5, 6, 7 (none)
+    assert row.feasible_fraction_low == pytest.approx(1.0)
+    assert row.feasible_fraction_high == pytest.approx(0.0)
+    assert row.fuel_saving_median_low == pytest.approx(0.6)
+    assert math.isnan(row.fuel_saving_median_high)
+
+
+def test_sensitivity_few_values_and_too_few_feasible() -> None:
+    df = _table(
+        [
+            _ok(0.5, 1.0, spacing_s=90.0),
+            _ok(0.4, 1.0, spacing_s=90.0),
+            _no("x", spacing_s=90.0),
+            _no("x", spacing_s=150.0),
+        ]
+    )
+    row = sensitivity(df).iloc[0]
+    assert row.parameter == "spacing_s"
+    assert math.isnan(row.spearman_fuel_saving)  # 2 feasible cases only
+    # median of 90, 90, 90, 150 is 90: low is <= 90 (2 of 3 feasible), high > 90
+    assert row.feasible_fraction_low == pytest.approx(2 / 3)
+    assert row.feasible_fraction_high == pytest.approx(0.0)
+    assert row.fuel_saving_median_low == pytest.approx(0.45)
+
+
+def test_spearman_nan_when_saving_constant() -> None:
+    df = _table([_ok(0.5, 1.0, delta_temp_k=float(t)) for t in range(4)])
+    row = sensitivity(df).iloc[0]
+    assert row.parameter == "delta_temp_k"
+    assert math.isnan(row.spearman_fuel_saving)
+
+
+def test_write_summary(results: pd.DataFrame, tmp_path: Path) -> None:
+    out = tmp_path / "summary"
+    paths = write_summary(results, out)
+    names = ["summary.json", "summary.md", "sensitivity.csv"]
+    names += ["savings_histogram.png", "savings_histogram.pdf"]
+    assert paths == [out / n for n in names]
+    assert all(p.stat().st_size > 0 for p in paths)
+    summary = json.loads((out / "summary.json").read_text(), parse_constant=_reject)
+    assert summary == summarize_sweep(results)
+    md = (out / "summary.md").read_text()
+    assert "| fuel saving (%) | 60.0 | 51.0 | 69.0 | 60.0 |" in md
+    assert "| aircraft_to_gap | 1.00 | 1.00 | 100.0 | 0.0 | 60.0 | - |" in md
+    csv = pd.read_csv(out / "sensitivity.csv")
+    assert list(csv.parameter) == ["aircraft_to_gap"]
+    assert not list(out.glob(".*.tmp"))
+
+
+def _reject(name: str) -> None:
+    raise AssertionError(f"{name} in strict JSON")
+
+
+NO_FEASIBLE = {
+    "all-infeasible": _table([_no("x", spacing_s=90.0), _no("y", spacing_s=150.0)]),
+    "empty-rows": _table([]),
+    "no-columns": pd.DataFrame(),
+}
+
+
+@pytest.mark.parametrize("name", list(NO_FEASIBLE))
+def test_no_feasible_case(name: str) -> None:
+    df = NO_FEASIBLE[name]
+    summary = summarize_sweep(df)
+    json.dumps(summary, allow_nan=False)
+    assert summary["ars_feasible"] == 0
+    assert summary["fuel_saving"] == {"median": None, "p5": None, "p95": None, "mean": None}
+    fuel = summary["expected_per_missed_approach"]["fuel_saved_kg"]
+    assert fuel == (0.0 if name == "all-infeasible" else None)
+    assert "| fuel saving (%) | - | - | - | - |" in summary_markdown(summary, sensitivity(df))
+    fig = histogram_figure(df)
+    assert [t.get_text() for ax in fig.axes for t in ax.texts] == ["no feasible case"] * 3
+
+
+def test_write_summary_without_feasible_case(tmp_path: Path) -> None:
+    paths = write_summary(NO_FEASIBLE["all-infeasible"], tmp_path)
+    assert len(paths) == 5
+    summary = json.loads((tmp_path / "summary.json").read_text(), parse_constant=_reject)
+    assert summary["feasible_fraction"] == 0.0
+    assert summary["fallback_reasons"] == {"x": 1, "y": 1}

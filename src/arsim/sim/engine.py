@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -112,13 +112,17 @@ class Simulation:
         self.limits = limits or FlightLimits()
         self.until = until
         self.landing_progress: Callable[[int, int], None] | None = None
-        self.flow = arrival_flow(
+        flow = arrival_flow(
             sc.n_aircraft,
             sc.spacing_s,
             gap_after=sc.gap_leader,
             jitter_s=sc.spacing_jitter_s,
             seed=sc.seed,
         )
+        # An aircraft can only appear at a step: entry times go up to the step grid, so
+        # that its reference (what ATC predicts with) starts when it does.
+        on_grid = np.ceil(flow.entry_times / sc.dt_s - 1e-9) * sc.dt_s + 0.0  # no -0.0
+        self.flow = replace(flow, entry_times=on_grid)
         approach = self.procedure.approach_from(self.procedure.entry.name, include_mapt=True)
         self.approach = ReferenceTrajectory(approach)
         self.references: list[ReferenceTrajectory | None] = [

@@ -124,7 +124,11 @@ def test_another_spec_is_refused_in_the_same_directory(
     other.write_text(SMALL.replace("seed: 11", "seed: 12"))
     assert _cli(["sweep", str(other), "--out", str(tmp_path), "--scheduler", "serial"]) == 2
     err = capsys.readouterr().err.strip()
-    assert err.count("\n") == 0 and "--out" in err and "another sweep" in err
+    assert err.count("\n") == 0 and "--out" in err and "another sweep (draws, seed differ)" in err
+    held = json.loads((tmp_path / "sweep.json").read_text())
+    (tmp_path / "sweep.json").write_text(json.dumps({**held, "arsim_version": "0.0.1"}))
+    with pytest.raises(ArsimUserError, match="arsim_version differs"):
+        run_sweep(spec.model_copy(update={"draws": 1}), base, tmp_path, scheduler="serial")
 
 
 @pytest.mark.parametrize(

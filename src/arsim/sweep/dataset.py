@@ -1,7 +1,8 @@
 """A sweep's result directory: the spec it holds, one Parquet file per finished chunk.
 
-``DIR/sweep.json`` is the spec (canonical JSON) the results belong to; a rerun with
-another spec is refused rather than mixed in. ``DIR/results/part-NNNNN.parquet`` holds
+``DIR/sweep.json`` is the spec (canonical JSON) the results belong to, with the arsim
+version that flew them; a rerun with another spec or version is refused rather than
+mixed in. ``DIR/results/part-NNNNN.parquet`` holds
 chunk NNNNN's rows, written atomically (a temporary file, then a rename), so a file that
 exists is complete and a killed sweep loses at most the chunks it was flying.
 ``DIR/results`` reads as one Parquet dataset (``pandas.read_parquet(DIR / "results")``).
@@ -17,6 +18,7 @@ import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 
+from arsim import __version__
 from arsim.atomic import atomic_write, atomic_write_bytes
 from arsim.errors import ArsimUserError
 from arsim.sweep.cases import Chunk
@@ -35,13 +37,14 @@ def prepare(out: Path, spec: SweepSpec) -> set[int]:
     out.mkdir(parents=True, exist_ok=True)
     (out / RESULTS).mkdir(exist_ok=True)
     stored = out / SPEC_FILE
-    wanted = json.loads(spec.fingerprint())
+    wanted = {"arsim_version": __version__, **json.loads(spec.fingerprint())}
     if stored.exists():
         held = _read_json(stored)
         if held != wanted:
-            key = _first_difference(held, wanted)
+            keys = _differences(held, wanted)
+            differ = f"{', '.join(keys)} differ{'s' if len(keys) == 1 else ''}"
             raise ArsimUserError(
-                f"{out} holds the results of another sweep ({key} differs); give another "
+                f"{out} holds the results of another sweep ({differ}); give another "
                 "directory, or the spec it was made with",
                 field="--out",
             )
@@ -86,11 +89,6 @@ def read_results(out: Path) -> pd.DataFrame:
     return df.sort_values("case", kind="stable").reset_index(drop=True)
 
 
-def read_spec(out: Path) -> dict[str, Any]:
-    """The spec (as JSON data) the results in ``out`` belong to."""
-    return _read_json(out / SPEC_FILE)
-
-
 def _read_json(path: Path) -> dict[str, Any]:
     try:
         data = json.loads(path.read_text(encoding="utf-8"))
@@ -101,10 +99,12 @@ def _read_json(path: Path) -> dict[str, Any]:
     return data
 
 
-def _first_difference(a: Any, b: Any, prefix: str = "") -> str:
-    """The dotted path of the first key where two JSON values differ."""
-    if isinstance(a, dict) and isinstance(b, dict):
-        for key in sorted(set(a) | set(b)):
-            if a.get(key) != b.get(key):
-                return _first_difference(a.get(key), b.get(key), f"{prefix}{key}.")
-    return prefix.rstrip(".") or "the spec"
+def _differences(a: Any, b: Any, prefix: str = "") -> list[str]:
+    """The dotted paths of the keys where two JSON values differ."""
+    if not (isinstance(a, dict) and isinstance(b, dict)):
+        return [prefix.rstrip(".") or "the spec"]
+    out: list[str] = []
+    for key in sorted(set(a) | set(b)):
+        if a.get(key) != b.get(key):
+            out += _differences(a.get(key), b.get(key), f"{prefix}{key}.")
+    return out

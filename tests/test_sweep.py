@@ -1,11 +1,9 @@
 """Sweeps: the spec, its cases, Dask against serial, and resuming a killed sweep."""
 
 import json
-import os
 import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pandas as pd
@@ -93,21 +91,36 @@ def test_the_sweep_measures_what_single_runs_measure(serial: pd.DataFrame) -> No
     pd.testing.assert_frame_equal(again.astype(text), stored)
 
 
+DIES_WRITING_CHUNK_2 = """
+import os, signal, sys
+import arsim.sweep.dataset as dataset
+
+real, calls = dataset.atomic_write, []
+
+def dying(path, write):
+    calls.append(path)
+    if len(calls) == 2:  # SIGKILL halfway through writing the second chunk's file
+        with open(path.with_name(f".{path.name}.killed.tmp"), "wb") as fh:
+            write(fh)
+        os.kill(os.getpid(), signal.SIGKILL)
+    return real(path, write)
+
+dataset.atomic_write = dying
+from arsim.cli import main
+main(sys.argv[1:])
+"""
+
+
 def test_a_killed_sweep_resumes_to_the_same_dataset(
     small_spec: Path, serial: pd.DataFrame, tmp_path: Path
 ) -> None:
     out = tmp_path / "run"
-    cmd = [sys.executable, "-m", "arsim", "sweep", str(small_spec), "--out", str(out),
-           "--scheduler", "serial"]  # fmt: skip
-    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    deadline = time.monotonic() + 120
-    while not list(out.glob("results/part-*.parquet")) and time.monotonic() < deadline:
-        time.sleep(0.05)
-    os.kill(proc.pid, signal.SIGKILL)
-    proc.wait()
-    first = sorted(p.name for p in out.glob("results/part-*.parquet"))
-    assert 1 <= len(first) < 4
-    assert _cli(["sweep", str(small_spec), "--out", str(out), "--scheduler", "serial"]) == 0
+    args = ["sweep", str(small_spec), "--out", str(out), "--scheduler", "serial"]
+    killed = subprocess.run([sys.executable, "-c", DIES_WRITING_CHUNK_2, *args], check=False)
+    assert killed.returncode == -signal.SIGKILL
+    assert [p.name for p in (out / "results").glob("part-*")] == ["part-00000.parquet"]
+    assert len(list((out / "results").glob(".*.tmp"))) == 1  # the file it was writing
+    assert _cli(args) == 0
     resumed = read_results(out)
     pd.testing.assert_frame_equal(resumed, serial)
     assert not resumed.case.duplicated().any()

@@ -126,11 +126,12 @@ class RecordBuffer:
         columns = {name: np.concatenate([c[name] for c in self._chunks]) for name in _FIELDS}
         scenario = owner[columns["aircraft"]]
         order = np.argsort(scenario, kind="stable")
-        bounds = np.searchsorted(scenario[order], np.arange(1, len(base)))
-        rows = np.split(order, bounds)
-        for k, (part, idx) in enumerate(zip(parts, rows, strict=True)):
-            if idx.size:
-                chunk = {name: col[idx] for name, col in columns.items()}
+        grouped = {name: col[order] for name, col in columns.items()}
+        bounds = np.searchsorted(scenario[order], np.arange(len(base) + 1))
+        for k, part in enumerate(parts):
+            lo, hi = int(bounds[k]), int(bounds[k + 1])
+            if hi > lo:  # views of the grouped columns, one slice per scenario
+                chunk = {name: col[lo:hi] for name, col in grouped.items()}
                 chunk["aircraft"] = (chunk["aircraft"] - base[k]).astype(np.int32)
                 part._chunks.append(chunk)
         return parts

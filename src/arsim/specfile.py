@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import re
 from collections.abc import Callable, Iterable
+from pathlib import Path
 from typing import Any, get_args, get_origin
 
 import yaml
@@ -33,6 +34,22 @@ def _construct_mapping(loader: yaml.SafeLoader, node: yaml.MappingNode) -> dict[
 
 
 _UniqueKeyLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_mapping)
+
+
+def read_text(
+    path: Path, source: str, *, kind: str, error: type[ArsimUserError] = ArsimUserError
+) -> str:
+    """The UTF-8 text of a user's file; a missing or unreadable file is one ``error`` line."""
+    try:
+        return path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise error("no such file", source=source) from None
+    except IsADirectoryError:
+        raise error(f"is a directory, not {kind}", source=source) from None
+    except UnicodeDecodeError:
+        raise error("not a text file (UTF-8 expected)", source=source) from None
+    except OSError as exc:
+        raise error(exc.strerror or str(exc), source=source) from None
 
 
 def parse_yaml(

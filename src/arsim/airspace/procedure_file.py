@@ -144,16 +144,7 @@ def validate(data: dict[str, Any], source: str) -> ProcedureSpec:
 def read_spec(path: Path, source: str | None = None) -> ProcedureSpec:
     """Read and validate a procedure file (syntax and field checks only)."""
     source = source or str(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise ProcedureFileError("no such file", source=source) from None
-    except IsADirectoryError:
-        raise ProcedureFileError("is a directory, not a procedure file", source=source) from None
-    except UnicodeDecodeError:
-        raise ProcedureFileError("not a text file (UTF-8 expected)", source=source) from None
-    except OSError as exc:
-        raise ProcedureFileError(exc.strerror or str(exc), source=source) from None
+    text = specfile.read_text(path, source, kind="a procedure file", error=ProcedureFileError)
     return validate(parse_yaml(text, source), source)
 
 

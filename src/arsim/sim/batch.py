@@ -65,8 +65,8 @@ class Batch:
         """Fly every scenario to its end; ``progress(finished, total)`` as scenarios finish.
 
         A scenario that fails (a non-physical state, an aircraft still airborne long after
-        the flow) raises :class:`SimulationError` when ``strict``; otherwise it stops, its
-        result carries the ``error``, and the others go on.
+        the flow) raises :class:`SimulationError` at once when ``strict``; otherwise it
+        stops, its result carries the ``error``, and the others go on.
         """
         sims, f, a = self.simulations, self.fleet, self.arrays
         dt = sims[0].scenario.dt_s
@@ -90,7 +90,7 @@ class Batch:
             step += 1
             t = step * dt
             for k, i in self._non_physical().items():
-                self._fail(k, f"aircraft {i}: non-physical state at t = {t:.1f} s")
+                self._fail(k, f"aircraft {i}: non-physical state at t = {t:.1f} s", strict)
                 done[k] = True
             touched = self._events(s_before, fuel_before, t, dt)
             if step % per_record == 0:
@@ -106,13 +106,10 @@ class Batch:
             for late_k in np.flatnonzero(late):
                 k = int(late_k)
                 airborne = ", ".join(str(i) for i in self._local(k))
-                self._fail(k, f"aircraft {airborne} still airborne at t = {t:.0f} s")
+                self._fail(k, f"aircraft {airborne} still airborne at t = {t:.0f} s", strict)
                 done[k] = True
             if done.all():
                 break
-        errors = [sim.result.error for sim in sims if sim.result.error is not None]
-        if strict and errors:
-            raise SimulationError(errors[0])
         for sim, buffer in zip(sims, records.split(self.owner, self.base), strict=True):
             sim.result.records = buffer
         return [sim.result for sim in sims]
@@ -175,9 +172,11 @@ class Batch:
         for g in range(base, base + sim.n):
             self.arrays.trail_rules.pop(g, None)
 
-    def _fail(self, k: int, message: str) -> None:
-        sim = self.simulations[k]
+    def _fail(self, k: int, message: str, strict: bool) -> None:
+        """Scenario k failed: raise, or stop it with its ``error`` set."""
         if len(self.simulations) > 1:
             message = f"scenario {k}: {message}"
-        sim.result.error = message
+        if strict:
+            raise SimulationError(message)
+        self.simulations[k].result.error = message
         self._stop(k)

@@ -200,16 +200,7 @@ def validate_spec(data: dict[str, Any], source: str) -> SweepSpec:
 def load_spec(path: Path) -> tuple[SweepSpec, Path]:
     """Read and validate a sweep spec; also returns the directory its paths are relative to."""
     source = str(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise SweepSpecError("no such file", source=source) from None
-    except IsADirectoryError:
-        raise SweepSpecError("is a directory, not a sweep spec", source=source) from None
-    except UnicodeDecodeError:
-        raise SweepSpecError("not a text file (UTF-8 expected)", source=source) from None
-    except OSError as exc:
-        raise SweepSpecError(exc.strerror or str(exc), source=source) from None
+    text = specfile.read_text(path, source, kind="a sweep spec", error=SweepSpecError)
     data = specfile.parse_yaml(
         text, source, kind="a sweep spec (procedure: ..., parameters: ...)", error=SweepSpecError
     )

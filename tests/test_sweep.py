@@ -153,6 +153,10 @@ def test_another_spec_is_refused_in_the_same_directory(
         ("  spacing_s: {gauss: 3}", "parameters.spacing_s"),
         ("  spacing_s: true", "parameters.spacing_s"),
         ("  wind_kt: 10", "parameters.wind_kt"),
+        ("bada_dir: nowhere", "bada_dir: "),
+        ("procedure: lemg-rwy99", "procedure: unknown procedure"),
+        ("aircraft: ZZZZ", "aircraft: ZZZZ"),
+        ("draws: 0", "draws"),
     ],
 )
 def test_a_bad_spec_is_one_line_naming_its_field(

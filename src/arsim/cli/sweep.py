@@ -78,6 +78,7 @@ def run(
             scheduler=scheduler,
             workers=workers,
             progress=lambda done, total: bar.update(task, completed=done, total=total),
+            source=str(spec_file),
         )
     _summarize(results, out)
 

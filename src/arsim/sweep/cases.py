@@ -127,25 +127,23 @@ def _draw(value: object, rng: np.random.Generator) -> float:
 def _check(spec: SweepSpec, df: pd.DataFrame, aircraft: AircraftData | None) -> None:
     """Every case makes a scenario; the first that does not names its parameter."""
     checks = {
-        "spacing_s": df.spacing_s > 0,
-        "aircraft_to_gap": df.aircraft_to_gap >= 0,
-        "missed_index": df.missed_index >= 0,
-        "spacing_jitter_s": df.spacing_jitter_s >= 0,
+        "spacing_s": (df.spacing_s > 0, "must be positive"),
+        "aircraft_to_gap": (df.aircraft_to_gap >= 0, "must be 0 or more"),
+        "missed_index": (df.missed_index >= 0, "must be 0 or more"),
+        "spacing_jitter_s": (df.spacing_jitter_s >= 0, "must be 0 or more"),
     }
     if aircraft is not None:
         mass = df.mass_kg
-        checks["mass_kg"] = mass.isna() | mass.between(aircraft.min_mass, aircraft.max_mass)
-    for name, ok in checks.items():
+        checks["mass_kg"] = (
+            mass.isna() | mass.between(aircraft.min_mass, aircraft.max_mass),
+            f"must be within the {aircraft.aircraft} envelope {aircraft.min_mass:.0f}-"
+            f"{aircraft.max_mass:.0f} kg (bound a normal with within: [low, high])",
+        )
+    for name, (ok, rule) in checks.items():
         if not ok.all():
             row = df[~ok].iloc[0]
-            envelope = (
-                f" ({aircraft.aircraft} envelope {aircraft.min_mass:.0f}-{aircraft.max_mass:.0f}"
-                " kg; bound a normal with within: [low, high])"
-                if name == "mass_kg" and aircraft is not None
-                else ""
-            )
             raise InputRangeError(
-                f"case {int(row['case'])} draws {row[name]:g}, out of range{envelope}",
+                f"{rule}, got {row[name]:g} in case {int(row['case'])}",
                 field=f"parameters.{name}",
             )
     scenario(spec, df.iloc[0], "ars", spec.procedure)  # the rest of Scenario's checks

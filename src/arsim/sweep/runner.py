@@ -19,6 +19,7 @@ from typing import Any
 
 import pandas as pd
 
+from arsim.airspace import ProcedureFileError, load_procedure
 from arsim.errors import ArsimUserError
 from arsim.performance import load_performance
 from arsim.sweep import dataset
@@ -30,11 +31,24 @@ SERIAL = "serial"
 LOCAL = "local"
 
 
-def plan(spec: SweepSpec, base_dir: Path) -> list[Chunk]:
-    """Every chunk of the sweep, its cases validated (the aircraft's mass envelope too)."""
-    _, bada_dir = resolve(spec, base_dir)
-    performance = load_performance(spec.performance, spec.aircraft, bada_dir)
-    return chunks(spec, expand(spec, performance.coefficients))
+def plan(spec: SweepSpec, base_dir: Path, source: str | None = None) -> list[Chunk]:
+    """Every chunk of the sweep, validated here before any worker starts.
+
+    The aircraft, its data and the procedure must load, and every case must make a
+    scenario (its mass within the aircraft's envelope); a mistake names the spec's field.
+    """
+    procedure, bada_dir = resolve(spec, base_dir)
+    try:
+        performance = load_performance(spec.performance, spec.aircraft, bada_dir)
+        load_procedure(procedure)
+        cases = expand(spec, performance.coefficients)
+    except ArsimUserError as exc:
+        if isinstance(exc, ProcedureFileError) and exc.field is not None:
+            raise  # a mistake inside the procedure file: its own file and field
+        field = exc.field or ("procedure" if isinstance(exc, ProcedureFileError) else None)
+        field = None if field is None else field.removeprefix("--").replace("-", "_")
+        raise ArsimUserError(exc.reason, source=source, field=field) from None
+    return chunks(spec, cases)
 
 
 def run_sweep(
@@ -46,13 +60,15 @@ def run_sweep(
     workers: int | None = None,
     progress: Callable[[int, int], None] | None = None,
     connect_timeout_s: float = 10.0,
+    source: str | None = None,
 ) -> pd.DataFrame:
     """Fly every unfinished chunk of the sweep into ``out``; all its results, case order.
 
     ``scheduler``: ``local`` (a LocalCluster of ``workers`` processes, default one per
     core), ``serial`` (in this process, no Dask), or a Dask scheduler's address.
     ``progress(cases done, cases in all)`` after each chunk, and once at the start.
-    ``connect_timeout_s``: how long to try to reach a scheduler given by address.
+    ``connect_timeout_s``: how long to try to reach a scheduler given by address;
+    ``source``: the spec's file, for error messages.
     """
     if workers is not None and workers < 1:
         raise ArsimUserError(f"must be 1 or more, got {workers}", field="--workers")
@@ -60,7 +76,7 @@ def run_sweep(
         raise ArsimUserError(
             "sets the size of a local cluster, not of a scheduler's", field="--workers"
         )
-    all_chunks = plan(spec, base_dir)
+    all_chunks = plan(spec, base_dir, source)
     done = dataset.prepare(out, spec)
     todo = [c for c in all_chunks if c.index not in done]
     total = sum(len(c.cases) for c in all_chunks)

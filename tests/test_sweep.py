@@ -137,9 +137,11 @@ def test_another_spec_is_refused_in_the_same_directory(
     other.write_text(SMALL.replace("seed: 11", "seed: 12"))
     assert _cli(["sweep", str(other), "--out", str(tmp_path), "--scheduler", "serial"]) == 2
     err = capsys.readouterr().err.strip()
-    assert err.count("\n") == 0 and "--out" in err and "another sweep (draws, seed differ)" in err
+    assert err.count("\n") == 0 and "--out" in err
+    assert "another sweep (spec.draws, spec.seed differ)" in err
     held = json.loads((tmp_path / "sweep.json").read_text())
     (tmp_path / "sweep.json").write_text(json.dumps({**held, "arsim_version": "0.0.1"}))
+    assert held["base_dir"] == str(small_spec.parent.resolve())
     with pytest.raises(ArsimUserError, match="arsim_version differs"):
         run_sweep(spec.model_copy(update={"draws": 1}), base, tmp_path, scheduler="serial")
 
@@ -206,3 +208,22 @@ def test_sweep_summary_of_a_directory(
     summary = json.loads((tmp_path / "summary.json").read_text())
     assert summary["cases"] == 2
     assert _cli(["sweep-summary", str(tmp_path / "nothing")]) == 2
+
+
+def test_one_case_of_a_sweep_flown_again_alone(
+    small_spec: Path, serial: pd.DataFrame, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    spec, base = load_spec(small_spec)
+    run_sweep(spec, base, tmp_path / "sweep", scheduler="serial")
+    case = int(serial[serial.ars_feasible].case.iloc[0])
+    out = tmp_path / "case"
+    assert _cli(["sweep", "case", str(tmp_path / "sweep"), str(case), "--out", str(out)]) == 0
+    row = serial[serial.case == case].iloc[0]
+    for name in ("conventional", "ars"):
+        summary = json.loads((out / name / "summary.json").read_text())
+        assert summary["mapt_to_mapt_s"] == row[f"{name}_time_s"]  # bit for bit
+        assert summary["mapt_to_mapt_fuel_kg"] == row[f"{name}_fuel_kg"]
+        assert (out / name / "trajectories.parquet").is_file()
+    capsys.readouterr()
+    assert _cli(["sweep", "case", str(tmp_path / "sweep"), "99", "--out", str(out)]) == 2
+    assert "no finished case 99" in capsys.readouterr().err

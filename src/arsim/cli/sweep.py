@@ -103,6 +103,53 @@ def init(
     typer.echo(f"wrote {output}; run it with: arsim sweep {output} --out sweep-results")
 
 
+@app.command("case")
+def case(
+    directory: Annotated[Path, typer.Argument(metavar="DIR", help="An arsim sweep --out DIR.")],
+    number: Annotated[int, typer.Argument(metavar="CASE", help="The case, as in its row.")],
+    out: Annotated[Path, typer.Option("--out", help="Directory for the two runs' files.")],
+) -> None:
+    """Fly one case of a sweep again, alone, with its trajectories and summaries."""
+    from arsim import __version__
+    from arsim.sim import Batch, write_outputs
+    from arsim.sweep import read_results
+    from arsim.sweep.chunk import simulations
+    from arsim.sweep.dataset import stored_spec
+
+    if not directory.is_dir():
+        raise ArsimUserError(f"{directory} is not a directory", field="DIR")
+    spec, base_dir, version = stored_spec(directory)
+    results = read_results(directory)
+    row = results[results["case"] == number]
+    if row.empty:
+        raise ArsimUserError(
+            f"no finished case {number} in {directory} "
+            f"(cases {results['case'].min()}-{results['case'].max()})",
+            field="CASE",
+        )
+    if out.exists() and not out.is_dir():
+        raise ArsimUserError(f"{out} exists and is not a directory", field="--out")
+    sims = simulations(spec, base_dir, row.reset_index(drop=True), stop_on_fallback=False)
+    conv, ars = Batch(sims).run()
+    con = Console()
+    if version != __version__:
+        con.print(f"note: the sweep was flown by arsim {version}, this is {__version__}")
+    for name, run in (("conventional", conv), ("ars", ars)):
+        summary = write_outputs(run, out / name)
+        fuel = summary["mapt_to_mapt_fuel_kg"]
+        con.print(
+            f"case {number}, {name}: MAPt to MAPt {_seconds(summary['mapt_to_mapt_s'])}"
+            + ("" if fuel is None else f", {fuel:.0f} kg")
+            + f" (in the sweep: {_seconds(row.iloc[0][f'{name}_time_s'])}); wrote {out / name}"
+        )
+        if summary.get("fallback_reason"):
+            con.print(f"ARS not possible, the chart was flown: {summary['fallback_reason']}")
+
+
+def _seconds(value: float | None) -> str:
+    return "-" if value is None or value != value else f"{value:.1f} s"
+
+
 def sweep_summary(
     directory: Annotated[Path, typer.Argument(metavar="DIR", help="An arsim sweep --out DIR.")],
 ) -> None:

@@ -42,39 +42,45 @@ def resolve(spec: SweepSpec, base_dir: Path) -> tuple[str, Path | None]:
     return procedure, bada
 
 
-def run_chunk(spec: SweepSpec, cases: pd.DataFrame, base_dir: Path) -> pd.DataFrame:
-    """The result rows (``RESULT_COLUMNS``) of the chunk's cases, flown in one batch.
+def simulations(
+    spec: SweepSpec, base_dir: Path, cases: pd.DataFrame, *, stop_on_fallback: bool = True
+) -> list[Simulation]:
+    """Two simulations per case, conventional then ARS, sharing one model and procedure.
 
     ARS is offered the gaps of the flow (not the room behind its last aircraft, which a
-    real flow would fill) and a run that falls back stops there. A run that fails keeps
-    its case with the reason in ``error`` and NaN figures.
+    real flow would fill); ``stop_on_fallback``: an ARS run that falls back stops there.
     """
     procedure_name, bada_dir = resolve(spec, base_dir)
     performance = load_performance(spec.performance, spec.aircraft, bada_dir)
     procedure = load_procedure(procedure_name)
     ars = ArsSettings(t1_s=spec.t1_s, use_flow_end=False)
-    sims = []
-    for _, case in cases.iterrows():
-        for name in ("conventional", "ars"):
-            sims.append(
-                Simulation(
-                    scenario(spec, case, name, procedure_name),
-                    procedure=procedure,
-                    performance=performance,
-                    policy=AircraftReinjectionSystem(ars) if name == "ars" else None,
-                    until=fell_back if name == "ars" else None,
-                )
-            )
-    results = Batch(sims).run(strict=False)
+    return [
+        Simulation(
+            scenario(spec, case, name, procedure_name),
+            procedure=procedure,
+            performance=performance,
+            policy=AircraftReinjectionSystem(ars) if name == "ars" else None,
+            until=fell_back if name == "ars" and stop_on_fallback else None,
+        )
+        for _, case in cases.iterrows()
+        for name in ("conventional", "ars")
+    ]
+
+
+def run_chunk(spec: SweepSpec, cases: pd.DataFrame, base_dir: Path) -> pd.DataFrame:
+    """The result rows (``RESULT_COLUMNS``) of the chunk's cases, flown in one batch.
+
+    A run that fails keeps its case with the reason in ``error`` and NaN figures.
+    """
+    results = Batch(simulations(spec, base_dir, cases)).run(strict=False)
     rows = [
         _row(case, results[2 * j], results[2 * j + 1])
         for j, (_, case) in enumerate(cases.iterrows())
     ]
     df = pd.DataFrame(rows, columns=RESULT_COLUMNS)
     types = {name: cases[name].dtype for name in CASE_COLUMNS}
-    return df.astype(
-        {**types, "conflicts_involving_aborting": "Int64", "aircraft_between": "Int64"}
-    )
+    counts = {"conflicts_involving_aborting": "Int64", "aircraft_between": "Int64"}
+    return df.astype({**types, **counts})
 
 
 def _row(case: pd.Series, conv: SimulationResult, ars: SimulationResult) -> dict[str, Any]:

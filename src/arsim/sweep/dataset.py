@@ -1,10 +1,11 @@
 """A sweep's result directory: the spec it holds, one Parquet file per finished chunk.
 
 ``DIR/sweep.json`` is the spec (canonical JSON) the results belong to, with the arsim
-version that flew them; a rerun with another spec or version is refused rather than
-mixed in. ``DIR/results/part-NNNNN.parquet`` holds
-chunk NNNNN's rows, written atomically (a temporary file, then a rename), so a file that
-exists is complete and a killed sweep loses at most the chunks it was flying.
+version that flew them and the directory the spec's relative paths start from; a rerun
+with another spec or version is refused rather than mixed in.
+``DIR/results/part-NNNNN.parquet`` holds chunk NNNNN's rows, written atomically (a
+temporary file, then a rename), so a file that exists is complete and a killed sweep
+loses at most the chunks it was flying.
 ``DIR/results`` reads as one Parquet dataset (``pandas.read_parquet(DIR / "results")``).
 """
 
@@ -30,16 +31,17 @@ RESULTS = "results"
 PART_GLOB = "part-*.parquet"
 
 
-def prepare(out: Path, spec: SweepSpec) -> set[int]:
+def prepare(out: Path, spec: SweepSpec, base_dir: Path) -> set[int]:
     """Create ``out`` for ``spec``'s results, or check it holds them; the chunks finished."""
     if out.exists() and not out.is_dir():
         raise ArsimUserError(f"{out} exists and is not a directory", field="--out")
     out.mkdir(parents=True, exist_ok=True)
     (out / RESULTS).mkdir(exist_ok=True)
     stored = out / SPEC_FILE
-    wanted = {"arsim_version": __version__, **json.loads(spec.fingerprint())}
+    wanted = {"arsim_version": __version__, "spec": json.loads(spec.fingerprint())}
     if stored.exists():
         held = _read_json(stored)
+        held = {key: held.get(key) for key in wanted}  # where the spec was is no matter
         if held != wanted:
             keys = _differences(held, wanted)
             differ = f"{', '.join(keys)} differ{'s' if len(keys) == 1 else ''}"
@@ -51,11 +53,23 @@ def prepare(out: Path, spec: SweepSpec) -> set[int]:
     elif finished(out):
         raise ArsimUserError(f"{out} holds result files but no {SPEC_FILE}", field="--out")
     else:
-        text = json.dumps(wanted, indent=2, sort_keys=True) + "\n"
-        atomic_write_bytes(stored, text.encode())
+        data = {**wanted, "base_dir": str(base_dir.resolve())}
+        atomic_write_bytes(stored, (json.dumps(data, indent=2, sort_keys=True) + "\n").encode())
     for stale in (out / RESULTS).glob(".part-*.tmp"):  # left by a sweep killed while writing
         stale.unlink(missing_ok=True)
     return finished(out)
+
+
+def stored_spec(out: Path) -> tuple[SweepSpec, Path, str]:
+    """The spec of the sweep in ``out``, its base directory and the arsim version it used."""
+    if not (out / SPEC_FILE).is_file():
+        raise ArsimUserError(f"{out} is not a sweep's result directory (no {SPEC_FILE})")
+    data = _read_json(out / SPEC_FILE)
+    try:
+        spec = SweepSpec.model_validate(data["spec"])
+        return spec, Path(data["base_dir"]), str(data["arsim_version"])
+    except (KeyError, TypeError, ValueError):
+        raise ArsimUserError("is not a sweep spec", source=str(out / SPEC_FILE)) from None
 
 
 def finished(out: Path) -> set[int]:

@@ -77,7 +77,7 @@ def run_sweep(
             "sets the size of a local cluster, not of a scheduler's", field="--workers"
         )
     all_chunks = plan(spec, base_dir, source)
-    done = dataset.prepare(out, spec)
+    done = dataset.prepare(out, spec, base_dir)
     todo = [c for c in all_chunks if c.index not in done]
     total = sum(len(c.cases) for c in all_chunks)
     count = total - sum(len(c.cases) for c in todo)

@@ -109,7 +109,9 @@ Run = tuple[float, int | None]
 """One run of the study: (Ts, k) of an ARS run, (Ts, None) of the conventional one."""
 
 
-def _fly(study: PaperStudy, runs: list[Run]) -> list[SimulationResult]:
+def _fly(
+    study: PaperStudy, runs: list[Run], progress: Callable[[int, int], None] | None = None
+) -> list[SimulationResult]:
     """The runs, flown together in one batch (one performance model, one procedure)."""
     performance = load_performance(study.performance, study.aircraft, study.bada_dir)
     procedure = load_procedure(study.procedure)
@@ -121,7 +123,7 @@ def _fly(study: PaperStudy, runs: list[Run]) -> list[SimulationResult]:
                               procedure=procedure)
         for ts, k in runs
     ]  # fmt: skip
-    return Batch(sims).run()
+    return Batch(sims).run(progress)
 
 
 def _outcomes(study: PaperStudy, runs: list[Run]) -> list[dict[str, Any]]:
@@ -142,7 +144,8 @@ def run_study(
     The runs are dealt out into ``jobs`` batches (:class:`~arsim.sim.Batch`); this
     process flies the first, with the worked example's two runs (Ts = 90 s, k = 4),
     whose trajectories the figures need; the others go to a pool of processes and send
-    back only their outcomes. ``progress(runs done, total)`` as batches finish.
+    back only their outcomes. ``progress(runs done, total)`` as this process's runs
+    finish, then as the other batches do.
     """
     cases = study.cases()
     runs: list[Run] = [(ts, None) for ts in study.spacings] + list(cases)
@@ -154,15 +157,12 @@ def run_study(
     outcomes: dict[Run, dict[str, Any]] = {}
     pool = ProcessPoolExecutor(max_workers=jobs - 1) if jobs > 1 else None
     try:
-        futures = (
-            [pool.submit(_outcomes, study, share) for share in shares[1:] if share] if pool else []
-        )
-        results = _fly(study, here)
+        futures = [pool.submit(_outcomes, study, share) for share in away] if pool else []
+        mine = None if progress is None else (lambda done, _: progress(done, total))
+        results = _fly(study, here, mine)
         for run, res in zip(here, results, strict=True):
             outcomes[run] = conventional_outcome(res) if run[1] is None else ars_outcome(res)
         done = len(here)
-        if progress:
-            progress(done, total)
         for future, share in zip(futures, away, strict=True):
             outcomes.update(zip(share, future.result(), strict=True))
             done += len(share)

@@ -1,4 +1,8 @@
-"""The simulation engine: arrival flow, flyable aircraft, ATC events, 1 Hz records."""
+"""The simulation engine: arrival flow, flyable aircraft, ATC events, 1 Hz records.
+
+``Simulation(scenario).run()`` flies one scenario; ``Batch([...]).run()`` flies many in
+one array pass, each exactly as it would fly alone.
+"""
 
 from arsim.sim.batch import Batch
 from arsim.sim.engine import Event, Simulation, SimulationError, SimulationResult

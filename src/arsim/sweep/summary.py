@@ -204,7 +204,9 @@ def summary_markdown(summary: dict[str, Any], table: pd.DataFrame) -> str:
         "",
         "## Sensitivity",
         "",
-        "Spearman ρ over feasible cases; halves split at the parameter's median.",
+        "Spearman ρ over feasible cases; halves split at the parameter's median. The halves",
+        "are marginal (the other parameters vary within each), so a gap between them can be",
+        "chance where ρ is near 0.",
         "",
         "| parameter | ρ fuel saving | ρ time saving | feasible low (%) | feasible high (%) "
         "| fuel saving low (%) | fuel saving high (%) |",

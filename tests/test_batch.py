@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from arsim.performance import load_performance
-from arsim.sim import Batch, Scenario, Simulation, SimulationResult, arrival_flow
+from arsim.sim import Batch, Scenario, Simulation, SimulationError, SimulationResult, arrival_flow
 
 PERF = load_performance("bada3", "A320", None)
 
@@ -104,3 +104,17 @@ def test_the_isa_offset_reaches_the_flown_thrust() -> None:
     )
     f_cold, f_hot = cold.records.to_frame(), hot.records.to_frame()
     assert not np.allclose(f_cold.thrust_n, f_hot.thrust_n)
+
+
+def test_a_scenario_past_its_time_limit_fails_alone_or_raises() -> None:
+    def late_one() -> Simulation:
+        sim = Simulation(Scenario(missed_approach="none"), performance=PERF)
+        sim.t_limit = 100.0  # nobody lands within 100 s of the flow's start
+        return sim
+
+    with pytest.raises(SimulationError, match=r"^aircraft 0, 1 still airborne at t = 101 s$"):
+        late_one().run()
+    ok = Simulation(Scenario(missed_approach="none"), performance=PERF)
+    fine, late = Batch([ok, late_one()]).run(strict=False)
+    assert fine.error is None and len(fine.landed) == ok.n
+    assert late.error == "scenario 1: aircraft 0, 1 still airborne at t = 101 s"

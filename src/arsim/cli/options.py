@@ -6,6 +6,16 @@ from pathlib import Path
 from typing import Annotated
 
 import typer
+from rich.console import Console
+from rich.progress import (
+    BarColumn,
+    MofNCompleteColumn,
+    Progress,
+    ProgressColumn,
+    TextColumn,
+    TimeElapsedColumn,
+    TimeRemainingColumn,
+)
 
 Aircraft = Annotated[str, typer.Option(help="ICAO aircraft designator.")]
 Performance = Annotated[
@@ -15,3 +25,16 @@ BadaDir = Annotated[
     Path | None,
     typer.Option(help="Directory of your BADA 3 files (default: pyBADA's demo data)."),
 ]
+
+
+def progress_bar(label: str, unit: str, console: Console, *, eta: bool = False) -> Progress:
+    """The commands' progress bar on ``console``: label, bar, done/total unit, elapsed, ETA.
+
+    Transient: it is gone when the work is done, leaving only what the command prints.
+    """
+    columns: list[ProgressColumn | str] = [
+        TextColumn(label), BarColumn(), MofNCompleteColumn(), TextColumn(unit), TimeElapsedColumn()
+    ]  # fmt: skip
+    if eta:
+        columns += [TextColumn("ETA"), TimeRemainingColumn()]
+    return Progress(*columns, console=console, transient=True)

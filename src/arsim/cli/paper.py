@@ -13,12 +13,8 @@ import pandas as pd
 import typer
 from rich.console import Console
 from rich.progress import (
-    BarColumn,
-    MofNCompleteColumn,
     Progress,
     TaskID,
-    TextColumn,
-    TimeElapsedColumn,
 )
 from rich.table import Table
 
@@ -92,15 +88,7 @@ def paper(
             performance=model,
             bada_dir=bada_dir if model == "bada3" else None,
         )
-        with Progress(
-            TextColumn(f"arsim paper ({model})"),
-            BarColumn(),
-            MofNCompleteColumn(),
-            TextColumn("runs"),
-            TimeElapsedColumn(),
-            console=err,
-            transient=True,
-        ) as bar:
+        with options.progress_bar(f"arsim paper ({model})", "runs", err) as bar:
             task = bar.add_task("runs", total=len(ts) * (max_aircraft_to_gap + 1))
             table, example = run_study(
                 study,

@@ -7,7 +7,6 @@ from typing import Annotated
 
 import typer
 from rich.console import Console
-from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
 from arsim.cli import options
 from arsim.errors import ArsimUserError
@@ -71,15 +70,7 @@ def simulate(
     )
     sim = Simulation(scenario)
     err = Console(stderr=True)
-    with Progress(
-        TextColumn("simulating"),
-        BarColumn(),
-        MofNCompleteColumn(),
-        TextColumn("landed"),
-        TimeElapsedColumn(),
-        console=err,
-        transient=True,
-    ) as bar:
+    with options.progress_bar("simulating", "landed", err) as bar:
         task = bar.add_task("run", total=scenario.n_aircraft)
         try:
             result = sim.run(lambda done, total: bar.update(task, completed=done))

@@ -11,17 +11,10 @@ from typing import Annotated, Any
 
 import typer
 from rich.console import Console
-from rich.progress import (
-    BarColumn,
-    MofNCompleteColumn,
-    Progress,
-    TextColumn,
-    TimeElapsedColumn,
-    TimeRemainingColumn,
-)
 from typer.core import TyperGroup
 
 from arsim.atomic import atomic_write_bytes
+from arsim.cli import options
 from arsim.errors import ArsimUserError
 
 
@@ -59,17 +52,7 @@ def run(
 
     spec, base_dir = load_spec(spec_file)
     err = Console(stderr=True)
-    with Progress(
-        TextColumn(f"arsim sweep {spec.name}"),
-        BarColumn(),
-        MofNCompleteColumn(),
-        TextColumn("cases"),
-        TimeElapsedColumn(),
-        TextColumn("ETA"),
-        TimeRemainingColumn(),
-        console=err,
-        transient=True,
-    ) as bar:
+    with options.progress_bar(f"arsim sweep {spec.name}", "cases", err, eta=True) as bar:
         task = bar.add_task("cases", total=None)
         results = run_sweep(
             spec,

@@ -1,6 +1,7 @@
 """Sweeps: the spec, its cases, Dask against serial, and resuming a killed sweep."""
 
 import json
+import shutil
 import signal
 import subprocess
 import sys
@@ -227,3 +228,19 @@ def test_one_case_of_a_sweep_flown_again_alone(
     capsys.readouterr()
     assert _cli(["sweep", "case", str(tmp_path / "sweep"), "99", "--out", str(out)]) == 2
     assert "no finished case 99" in capsys.readouterr().err
+
+
+def test_relative_paths_of_a_spec_start_from_its_directory(
+    demo_dir: Path, serial: pd.DataFrame, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    shutil.copytree(demo_dir, tmp_path / "specs" / "my-bada")
+    assert (
+        _cli(["procedure", "export", "lemg-rwy13", "-o", str(tmp_path / "specs" / "m.yaml")]) == 0
+    )
+    path = tmp_path / "specs" / "small.yaml"
+    path.write_text(SMALL + "bada_dir: my-bada\nprocedure: m.yaml\n")
+    monkeypatch.chdir(tmp_path)  # not the spec's directory
+    spec, base = load_spec(Path("specs/small.yaml"))
+    rows = run_chunk(spec, expand(spec).iloc[[1]].reset_index(drop=True), base)
+    text = {c: serial[c].dtype for c in ("fallback_reason", "error")}
+    pd.testing.assert_frame_equal(rows.astype(text), serial.iloc[[1]].reset_index(drop=True))

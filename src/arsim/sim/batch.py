@@ -125,8 +125,6 @@ class Batch:
         """
         f, routes, a = self.fleet, self.routes, self.arrays
         touched: set[int] = set()
-        for sim in self.simulations:
-            sim.now = t
         while True:
             watching = f.active & (a.next_wp < a.wp_end)
             target = routes.wp_s[np.minimum(a.next_wp, len(routes.wp_s) - 1)]
@@ -144,8 +142,9 @@ class Batch:
                 fuel = float(fuel_before[g] + frac * (f.fuel[g] - fuel_before[g]))
                 a.next_wp[g] += 1
                 last = w == a.wp_end[g] - 1
-                self.simulations[k].passed(g - int(self.base[k]), routes.wp_name[w], t_cross,
-                                           fuel, last)  # fmt: skip
+                sim = self.simulations[k]
+                sim.now = t
+                sim.passed(g - int(self.base[k]), routes.wp_name[w], t_cross, fuel, last)
                 touched.add(k)
 
     def _non_physical(self) -> dict[int, int]:

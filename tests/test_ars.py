@@ -1,99 +1,197 @@
-"""The Aircraft Reinjection System: gap search, the three waypoints, and the flown result."""
+"""The Aircraft Reinjection System: gaps, the family of maneuvers, each refusal, the choice."""
 
+import copy
 import math
 
 import numpy as np
 import pytest
 
-from arsim.airspace import load_procedure
-from arsim.atc.ars import AircraftReinjectionSystem, ArsSettings
+from arsim.airspace import Procedure, Waypoint, load_procedure
+from arsim.atc.ars import AircraftReinjectionSystem, ArsSettings, Plan
+from arsim.atc.decision import CODES
 from arsim.atc.missed_approach import MissedApproachContext
+from arsim.experiments.paper import PaperStudy
 from arsim.paths import ReferenceTrajectory
+from arsim.performance import load_performance
 from arsim.sim import Scenario, Simulation, SimulationResult, summarize, trajectories
 from arsim.sim.summary import GHOST_ID
-from arsim.units import NM
+from arsim.units import FT, KT, NM
 
 PROCEDURE = load_procedure("lemg-rwy13")
 APPROACH = ReferenceTrajectory(PROCEDURE.approach_from("LOJAS", include_mapt=True))
+PERFORMANCE = load_performance("bada3", "A320")
 
 
-def context(entries: list[float], aborting: int, spacing: float) -> MissedApproachContext:
-    """ATC's view when aircraft ``aborting`` of a flow entering at ``entries`` is at the MAPt."""
-    flow = [APPROACH.shifted(t) for t in entries]
-    t = flow[aborting].eta("MAPT")
-    st = flow[aborting].state_at(t)
-    pose = (float(st.x), float(st.y), float(st.heading))
+def context(
+    spacing: float,
+    k: int,
+    aborting: int = 2,
+    after: int = 3,
+    extra: list | None = None,
+    procedure: Procedure = PROCEDURE,
+) -> MissedApproachContext:
+    """ATC's view when aircraft ``aborting`` of the paper's flow is at the MAPt: a 2 Ts gap
+    behind aircraft aborting + k, ``after`` aircraft behind the gap."""
+    n = aborting + k + 1 + after
+    steps = [0.0] + [2.0 * spacing if i == aborting + k + 1 else spacing for i in range(1, n)]
+    flow: list[ReferenceTrajectory | None] = [APPROACH.shifted(t) for t in np.cumsum(steps)]
+    flow += extra or []
+    t = flow[aborting].eta("MAPT")  # type: ignore[union-attr]
+    st = flow[aborting].state_at(t)  # type: ignore[union-attr]
     return MissedApproachContext(
-        PROCEDURE, t, aborting, pose, float(st.alt), float(st.ground_speed), flow, spacing
+        procedure, t, aborting, (float(st.x), float(st.y), float(st.heading)), float(st.alt),
+        float(st.ground_speed), flow, spacing, performance=PERFORMANCE, mass_kg=58000.0,
+    )  # fmt: skip
+
+
+def ars(k: int, aborting: int = 2, **kw: object) -> AircraftReinjectionSystem:
+    return AircraftReinjectionSystem(
+        ArsSettings(designated_leader=aborting + k, **kw)  # type: ignore[arg-type]
     )
 
 
-def flow_with_gap(spacing: float, n: int, gap_after: int) -> list[float]:
-    steps = [0.0] + [2.0 * spacing if i == gap_after + 1 else spacing for i in range(1, n)]
-    return list(np.cumsum(steps))
-
-
-def test_gap_search_finds_2ts_gaps_behind_in_eta_order() -> None:
-    ctx = context(flow_with_gap(90.0, 10, 6), aborting=2, spacing=90.0)
-    ars = AircraftReinjectionSystem(ArsSettings(use_flow_end=False))
-    gaps = ars.find_gaps(ctx)
-    assert [(g.leader, g.follower) for g in gaps] == [(6, 7)]
+def test_designated_gap_or_any_gap() -> None:
+    ctx = context(90.0, 4)
+    gaps = ars(4).find_gaps(ctx)
+    assert [(g.leader, g.follower, g.aircraft_between) for g in gaps] == [(6, 7, 4)]
     assert gaps[0].time_difference_s == pytest.approx(180.0)
-    assert gaps[0].aircraft_between == 4
-    # The ghost is the leader's trajectory Ts later.
     assert gaps[0].ghost.eta_threshold == pytest.approx(ctx.flow[6].eta_threshold + 90.0)
+    # any: the flow's gap and the room behind its last aircraft
+    every = AircraftReinjectionSystem(ArsSettings(gap="any")).find_gaps(ctx)
+    assert [(g.leader, g.follower) for g in every] == [(6, 7), (9, None)]
 
 
-def test_a_gap_under_2ts_is_no_gap() -> None:
-    entries = [0.0, 90.0, 180.0, 270.0, 360.0, 495.0, 585.0]  # 135 s = 1.5 Ts
-    ctx = context(entries, aborting=1, spacing=90.0)
-    ars = AircraftReinjectionSystem(ArsSettings(use_flow_end=False))
-    assert ars.find_gaps(ctx) == []
-    clearance = ars.clearance(ctx)
-    assert clearance.procedure == "conventional"
-    assert "no gap" in clearance.details["fallback_reason"]
+def test_no_gap_t1_and_search_limit_are_codes_with_margins() -> None:
+    none = ars(3).clearance(context(90.0, 4))  # aircraft 5 leads no gap
+    assert none.procedure == "conventional" and none.fallback.code == "no_gap"
+    near = ars(1).clearance(context(90.0, 1)).fallback  # ghost 180 s behind
+    assert (near.code, near.rule, near.margin, near.unit) == ("t1", "t1_s", 60.0, "s")
+    far = ars(8).clearance(context(180.0, 8)).fallback  # ghost 1620 s behind
+    assert far.code == "search_limit" and far.margin > 0
+    assert set(CODES) >= {"no_gap", "t1", "search_limit", "too_close", "too_far", "conflict"}
 
 
-def test_t1_and_the_search_limit_are_honoured() -> None:
-    ars = AircraftReinjectionSystem(ArsSettings(use_flow_end=False))
-    near = context(flow_with_gap(90.0, 8, 3), aborting=2, spacing=90.0)  # ghost 180 s behind
-    reason = ars.clearance(near).details["fallback_reason"]
-    assert "T1 is 240 s" in reason and "180 s behind" in reason
-    far = context(flow_with_gap(180.0, 12, 8), aborting=2, spacing=180.0)  # ghost 1260 s
-    reason = ars.clearance(far).details["fallback_reason"]
-    assert "not yet past the search limit TOLSU" in reason
+def test_too_close_when_even_the_quickest_circuit_is_late() -> None:
+    why = ars(1).clearance(context(120.0, 1)).fallback  # 240 s MAPt to MAPt
+    assert why.code == "too_close" and why.rule == "min_join_height_m"
+    assert 20.0 < why.margin < 80.0 and why.unit == "s"
+    assert why.maneuver is not None and why.gap_leader == 3
 
 
-def test_reinjection_geometry_and_timing_on_the_straight_final() -> None:
-    ctx = context(flow_with_gap(90.0, 10, 6), aborting=2, spacing=90.0)
-    ars = AircraftReinjectionSystem(ArsSettings(use_flow_end=False))
-    clearance = ars.clearance(ctx)
-    assert clearance.procedure == "ars"
+def test_too_far_when_even_the_longest_circuit_is_early() -> None:
+    # With the flow in trail only from the FAP, the farthest join is the FAP: a ghost
+    # 900 s behind is still far beyond it when a fast, short circuit could be there.
+    fap = copy.copy(PROCEDURE)
+    fap.in_trail_from = PROCEDURE.waypoints["MG401"]
+    fast = ars(5, speeds_mps=(220.0 * KT,), climb_outs_m=(1.0 * NM,))
+    why = fast.clearance(context(150.0, 5, procedure=fap)).fallback
+    assert why.code == "too_far" and why.rule == "in_trail_from" and why.margin > 0
+
+
+def test_a_predicted_conflict_refuses_the_plan() -> None:
+    why = ars(4).clearance(context(60.0, 4)).fallback  # the follower 60 s behind
+    assert why.code == "conflict" and why.rule == "distance"
+    assert why.other_aircraft == 3 and 0.0 < why.margin < 3.0
+
+
+def test_the_plan_meets_the_ghost_at_the_join_on_the_approach() -> None:
+    ctx = context(90.0, 4)
+    clearance = ars(4).clearance(ctx)
+    assert clearance.phase == "reinjection"
     d = clearance.details
-    w1, w2, w3 = clearance.waypoints[:3]
-    ghost = clearance.ghost
-    ref = clearance.reference
-    assert ghost is not None and ref is not None
-    # W3 lies on the approach path, on its course, where the ghost is when a1 gets there.
+    ghost, ref, join = clearance.ghost, clearance.reference, clearance.join_fix
+    assert ghost is not None and ref is not None and join == clearance.waypoints[-3].name
     s3 = ghost.length - d["reinjection_point"]["distance_to_threshold_m"]
     on_path = ghost.state_at_distance(s3)
-    assert math.hypot(float(on_path.x) - w3.x, float(on_path.y) - w3.y) < 1e-6
-    assert w3.course == pytest.approx(float(on_path.heading))
-    assert ref.eta("ARS3") == pytest.approx(float(ghost.time_at_distance(s3)), abs=0.05)
-    assert d["reinjection_point"]["distance_to_threshold_m"] >= 4 * NM
-    # W1: 1.5 NM on the runway track from where a1 aborted; W2: 3.5 NM beside the
-    # approach course abeam W1, heading back along it (the downwind).
-    track = PROCEDURE.runway.track
+    w = {wp.name: wp for wp in clearance.waypoints}[join]
+    assert math.hypot(float(on_path.x) - w.x, float(on_path.y) - w.y) < 1e-6
+    assert w.course == pytest.approx(float(on_path.heading))
+    # The scalar timing of the search and the cleared reference agree.
+    assert ref.eta(join) == pytest.approx(float(ghost.time_at_distance(s3)), abs=0.05)
+    assert ref.eta("MAPT") == pytest.approx(ghost.eta("MAPT"), abs=0.05)
+    assert float(
+        ref.state_at_distance(ref.waypoint_distances[clearance.waypoints.index(w)]).ground_speed
+    ) == pytest.approx(w.speed, abs=0.5)
+    # No lower than the 1000 ft gate; W1 on the runway track at a climb-out of the family.
+    assert w.z >= PROCEDURE.threshold.z + 1000.0 * FT - 1e-6
+    w1 = clearance.waypoints[0]
     x0, y0, _ = ctx.pose
-    assert (w1.x - x0, w1.y - y0) == pytest.approx(
-        (1.5 * NM * math.sin(track), 1.5 * NM * math.cos(track))
-    )
-    h3 = w3.course
-    lateral = (w2.x - w1.x) * math.cos(h3) - (w2.y - w1.y) * math.sin(h3)
-    assert abs(lateral) == pytest.approx(3.5 * NM)
-    assert (w2.course - h3) % (2 * math.pi) == pytest.approx(math.pi)
-    # The rest of the approach after W3 is the ghost's own.
-    assert [w.name for w in clearance.waypoints[3:]] == ["MAPT", "RWY13"]
+    d1 = math.hypot(w1.x - x0, w1.y - y0)
+    assert any(d1 == pytest.approx(c) for c in ArsSettings().climb_outs_m)
+    assert [wp.name for wp in clearance.waypoints[-2:]] == ["MAPT", "RWY13"]
+    assert d["alternatives"] >= 1 and d["predicted_fuel_kg"] > 0
+
+
+def test_the_cheapest_separated_maneuver_is_chosen() -> None:
+    ctx = context(120.0, 4)
+    system = ars(4)
+    gap = system.find_gaps(ctx)[0]
+    plan = system.plan(ctx, gap)
+    assert isinstance(plan, Plan)
+    # Every maneuver of the family that meets the slot predicts at least as much fuel.
+    ranked = [system._build(ctx, gap, t) for t in _timed(system, ctx, gap)]
+    fuels = sorted(b[1] for b in ranked if b is not None)
+    assert plan.predicted_fuel_kg == pytest.approx(fuels[0])
+    assert plan.alternatives == len(fuels) - 1 - plan.refused_for_conflict
+
+
+def test_traffic_on_one_side_makes_the_other_side_chosen() -> None:
+    free = ars(4).clearance(context(120.0, 4))
+    side = free.details["side"]
+    other = "left" if side == "right" else "right"
+    # An aircraft parked over the chosen side's circuit (a slow orbit-like pass there).
+    w = free.details["waypoints"]
+    block = ReferenceTrajectory(
+        [Waypoint("B1", w[1]["x_m"], w[1]["y_m"], w[1]["alt_m"], 60.0),
+         Waypoint("B2", w[2]["x_m"], w[2]["y_m"], w[2]["alt_m"], 60.0),
+         Waypoint("B3", w[1]["x_m"] + 1.0, w[1]["y_m"], w[1]["alt_m"], 60.0)],
+        t0=free.details["predicted_arrival_s"] - 600.0,
+    )  # fmt: skip
+    blocked = ars(4).clearance(context(120.0, 4, extra=[block]))
+    assert blocked.phase == "reinjection"
+    assert blocked.details["side"] == other
+    assert blocked.details["refused_for_conflict"] >= 1
+
+
+def _timed(system: AircraftReinjectionSystem, ctx: MissedApproachContext, gap: object) -> list:
+    from arsim.atc.ars.maneuver import Start
+
+    s_near, s_far = system.join_range(ctx, gap.ghost)  # type: ignore[attr-defined]
+    start = Start(*ctx.pose, ctx.alt, ctx.speed)
+    out = [system._time(ctx, m, gap.ghost, start, s_near, s_far) for m in system.maneuvers(ctx)]  # type: ignore[attr-defined]
+    return [t for t in out if t is not None and hasattr(t, "s3")]
+
+
+# -- the paper's study: which cases are feasible, and why not -----------------------------
+
+FEASIBLE = {
+    60.0: {6, 7, 8}, 90.0: {3, 4, 5, 6, 7, 8}, 120.0: {2, 3, 4, 5, 6, 7},
+    150.0: {1, 2, 3, 4, 5}, 180.0: {1, 2, 3, 4},
+}  # fmt: skip
+WHY_NOT = {
+    (60.0, 1): "t1", (60.0, 2): "t1", (90.0, 1): "t1",
+    (60.0, 3): "too_close", (90.0, 2): "too_close", (120.0, 1): "too_close",
+    (60.0, 4): "conflict", (60.0, 5): "conflict",
+    **{(120.0, 8): "search_limit"}, **{(150.0, k): "search_limit" for k in (6, 7, 8)},
+    **{(180.0, k): "search_limit" for k in (5, 6, 7, 8)},
+}  # fmt: skip
+
+
+def test_which_cases_of_the_paper_are_feasible_and_why_not() -> None:
+    """ATC's decision for each of the 40 (Ts, k), planned on the paper's flow."""
+    study = PaperStudy()
+    got: dict[tuple[float, int], str] = {}
+    for ts, k in study.cases():
+        sim = study.simulation(ts, k, "ars", performance=PERFORMANCE, procedure=PROCEDURE)
+        res = sim.run(until=lambda r: r.clearance is not None)
+        assert res.clearance is not None
+        why = res.clearance.fallback
+        got[(ts, k)] = "feasible" if why is None else why.code
+    want = {c: ("feasible" if c[1] in FEASIBLE[c[0]] else WHY_NOT[c]) for c in study.cases()}
+    assert got == want
+
+
+# -- flown ------------------------------------------------------------------------------
 
 
 @pytest.fixture(scope="module")
@@ -108,13 +206,13 @@ def test_malaga_90_s_4_aircraft_lands_in_the_gap(ars_90_4: SimulationResult) -> 
     rein = s["reinjection"]
     assert rein is not None and rein["aircraft_between"] == 4
     assert rein["gap"] == {"leader": 6, "follower": 7, "time_difference_s": 180.0}
-    # Lands between the gap's leader and follower, Ts after the leader.
+    assert s["missed_approach_flown"] == "ars"
     landed = res.landed
     assert landed[6] < landed[2] < landed[7]
     assert landed[2] - landed[6] == pytest.approx(90.0, abs=3.0)
-    # MAPt to MAPt is the ghost's (k + 1) Ts behind, less the flown aircraft's lag.
-    assert s["mapt_to_mapt_s"] == pytest.approx(5 * 90.0, abs=5.0)
-    assert abs(rein["timing_error_s"]) < 3.0
+    # MAPt to MAPt is the ghost's (k + 1) Ts behind.
+    assert s["mapt_to_mapt_s"] == pytest.approx(5 * 90.0, abs=2.0)
+    assert abs(rein["timing_error_s"]) < 2.0
     a1 = df[(df.aircraft == 2) & (df.t_s >= res.missed_at[0])]
     for w in rein["waypoints"]:
         miss = np.min(np.hypot(a1.x_m - w["x_m"], a1.y_m - w["y_m"]))
@@ -124,26 +222,23 @@ def test_malaga_90_s_4_aircraft_lands_in_the_gap(ars_90_4: SimulationResult) -> 
     ] == []
     ghost = df[df.aircraft == GHOST_ID]
     assert ghost.ghost.all() and len(ghost) > 300
-    assert s["mapt_to_mapt_fuel_kg"] < 500.0
+    # The paper's example: about 1000 kg saved on the conventional's 1435 kg.
+    assert s["mapt_to_mapt_fuel_kg"] == pytest.approx(308.0, rel=0.05)
 
 
-GRID = [(ts, k) for ts in (60.0, 90.0, 120.0, 150.0, 180.0) for k in (2, 4, 6, 8)]
-
-
-@pytest.mark.parametrize(("ts", "k"), GRID)
-def test_every_spacing_either_reinjects_into_its_gap_or_says_why(ts: float, k: int) -> None:
+@pytest.mark.parametrize(("ts", "k"), [(60.0, 6), (90.0, 3), (150.0, 1), (180.0, 4), (120.0, 1)])
+def test_flown_reinjections_keep_the_slot_and_separation(ts: float, k: int) -> None:
     res = Simulation(Scenario(spacing_s=ts, aircraft_to_gap=k, missed_approach="ars")).run()
     s = summarize(res)
     assert s["all_landed"]
     rein = s["reinjection"]
-    if rein is None:
-        assert s["fallback_reason"]
-        assert s["mapt_to_mapt_s"] > 1800.0  # the conventional procedure was flown
-        return
-    mine = [c for c in s["separation"]["conflicts"] if 2 in (c["aircraft_a"], c["aircraft_b"])]
-    assert mine == []
-    assert abs(rein["timing_error_s"]) < 3.0
-    # a1 lands in the ghost's slot; with the designated gap that is (k + 1) Ts behind.
-    assert s["landed"]["2"] == pytest.approx(rein["ghost_eta_s"], abs=3.0)
-    if rein["aircraft_between"] == k:
-        assert s["mapt_to_mapt_s"] == pytest.approx((k + 1) * ts, abs=5.0)
+    if k in FEASIBLE[ts]:
+        assert rein is not None
+        mine = [c for c in s["separation"]["conflicts"] if 2 in (c["aircraft_a"], c["aircraft_b"])]
+        assert mine == []
+        assert abs(rein["timing_error_s"]) < 2.0
+        assert s["mapt_to_mapt_s"] == pytest.approx((k + 1) * ts, abs=2.0)
+        assert s["landed"]["2"] == pytest.approx(rein["ghost_eta_s"], abs=2.0)
+    else:
+        assert rein is None and s["fallback_code"] == WHY_NOT[(ts, k)]
+        assert s["missed_approach_flown"] == "conventional" and s["mapt_to_mapt_s"] > 1800.0

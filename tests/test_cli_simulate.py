@@ -64,6 +64,7 @@ def test_writes_trajectories_and_summary(
         (["--procedure", "no-such-airport"], "no-such-airport"),
         (["--missed-approach", "teleport"], "--missed-approach"),
         (["--mass-kg", "1000"], "--mass-kg"),
+        (["--missed-approach", "ars", "--gap", "nearest"], "--gap"),
     ],
 )
 def test_impossible_options_get_one_line_and_no_files(
@@ -75,3 +76,24 @@ def test_impossible_options_get_one_line_and_no_files(
     assert err.startswith("error: ") and err.count("\n") == 1
     assert expected in err
     assert not out.exists()
+
+
+def test_simulate_offers_the_paper_s_gap_unless_asked_for_any(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    """Ts = 90 s, k = 2: the paper's study finds the designated gap too close; simulate
+    says the same, and with --gap any takes the room behind the flow."""
+    common = ["--spacing-s", "90", "--aircraft-to-gap", "2", "--missed-approach", "ars"]
+    code, stdout, _ = run(capsys, "simulate", *common, "--out", str(tmp_path / "d"))
+    summary = json.loads((tmp_path / "d" / "summary.json").read_text())
+    assert code == 0 and summary["fallback_code"] == "too_close"
+    assert (
+        summary["missed_approach"] == "ars" and summary["missed_approach_flown"] == "conventional"
+    )
+    assert "ARS not possible" in stdout and "conventional missed approach" in stdout
+    assert "(ars requested)" in stdout
+    code, stdout, _ = run(capsys, "simulate", *common, "--gap", "any", "--out", str(tmp_path / "a"))
+    summary = json.loads((tmp_path / "a" / "summary.json").read_text())
+    assert code == 0 and summary["missed_approach_flown"] == "ars"
+    assert summary["reinjection"]["gap"]["follower"] is None  # behind the last aircraft
+    assert "ARS (any gap): gap behind aircraft" in stdout

@@ -123,7 +123,8 @@ def test_kml_ghost_styled_apart_and_ars_waypoints_green(exported: dict[str, Path
     flow = folders["Aircraft 0"].find("k:Placemark", KML_NS)
     assert color(ghost, "k:LineStyle/k:color") != color(flow, "k:LineStyle/k:color")
     ars = folders["ARS waypoints"].findall("k:Placemark", KML_NS)
-    assert [p.findtext("k:name", namespaces=KML_NS) for p in ars] == ["ARS1", "ARS2", "ARS3"]
+    aux = [f"ARS{i + 1}" for i in range(len(ars))]
+    assert [p.findtext("k:name", namespaces=KML_NS) for p in ars] == aux and len(aux) >= 3
     for p in ars:  # KML colours are aabbggrr: green dominant
         aabbggrr = color(p, "k:IconStyle/k:color")
         assert int(aabbggrr[4:6], 16) == 255 and int(aabbggrr[6:8], 16) == 0
@@ -181,7 +182,8 @@ def test_geojson_points_tolsu_and_ars(exported: dict[str, Path]) -> None:
     tolsu, kind = points["TOLSU"]
     assert kind == "approach" and tolsu.has_z
     assert distance_m(tolsu.y, tolsu.x, TOLSU_PUBLISHED) < 100.0
-    assert [n for n, (_, k) in points.items() if k == "ars"] == ["ARS1", "ARS2", "ARS3"]
+    ars = [n for n, (_, k) in points.items() if k == "ars"]
+    assert ars == [f"ARS{i + 1}" for i in range(len(ars))] and len(ars) >= 3
     assert points["RWY13"][1] == "threshold" and points["MAPT"][1] == "mapt"
 
 
@@ -253,10 +255,11 @@ def test_scn_reinjection_clearance_at_missed_approach(
     assert timestamp(t) == timestamp(summary["missed_approach_at_s"])
     after = [a[1] for _, cmd, a in lines[i + 1 :] if cmd == "ADDWPT" and a[0] == acid]
     assert after == [waypoint_name(n) for n in summary["clearance"]]
-    assert after == ["ARS1", "ARS2", "ARS3", "MAPT", "WPRWY13"]
-    ars3 = summary["reinjection"]["waypoints"][2]
-    add = next(a for _, cmd, a in lines[i:] if cmd == "ADDWPT" and a[1] == "ARS3")
-    assert float(add[2]) == pytest.approx(ars3["alt_m"] / 0.3048, abs=0.5)
+    aux = [w["name"] for w in summary["reinjection"]["waypoints"]]
+    assert after == [*aux, "MAPT", "WPRWY13"]
+    join = summary["reinjection"]["waypoints"][-1]
+    add = next(a for _, cmd, a in lines[i:] if cmd == "ADDWPT" and a[1] == join["name"])
+    assert float(add[2]) == pytest.approx(join["alt_m"] / 0.3048, abs=0.5)
 
 
 def test_scn_conventional_clearance_resolves(run_dir: Path, tmp_path: Path) -> None:

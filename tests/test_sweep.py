@@ -14,6 +14,7 @@ import yaml
 from arsim.cli import main
 from arsim.errors import ArsimUserError
 from arsim.sweep import EXAMPLE, expand, load_spec, read_results, run_chunk, run_sweep
+from arsim.sweep.chunk import TEXT_COLUMNS
 from arsim.sweep.spec import validate_spec
 
 SMALL = """\
@@ -88,7 +89,7 @@ def test_the_sweep_measures_what_single_runs_measure(serial: pd.DataFrame) -> No
     spec = validate_spec(yaml.safe_load(SMALL), "small")
     again = run_chunk(spec, expand(spec).iloc[[5]].reset_index(drop=True), Path("."))
     stored = serial.iloc[[5]].reset_index(drop=True)
-    text = {c: stored[c].dtype for c in ("fallback_reason", "error")}  # as Parquet reads them
+    text = {c: stored[c].dtype for c in TEXT_COLUMNS}  # as Parquet reads them
     pd.testing.assert_frame_equal(again.astype(text), stored)
 
 
@@ -242,5 +243,5 @@ def test_relative_paths_of_a_spec_start_from_its_directory(
     monkeypatch.chdir(tmp_path)  # not the spec's directory
     spec, base = load_spec(Path("specs/small.yaml"))
     rows = run_chunk(spec, expand(spec).iloc[[1]].reset_index(drop=True), base)
-    text = {c: serial[c].dtype for c in ("fallback_reason", "error")}
+    text = {c: serial[c].dtype for c in TEXT_COLUMNS}
     pd.testing.assert_frame_equal(rows.astype(text), serial.iloc[[1]].reset_index(drop=True))

@@ -10,7 +10,6 @@ import pytest
 from arsim.sweep.summary import (
     PARAMETERS,
     histogram_figure,
-    reason_class,
     sensitivity,
     summarize_sweep,
     summary_markdown,
@@ -18,8 +17,6 @@ from arsim.sweep.summary import (
 )
 
 NAN = math.nan
-CLOSE = "gap behind aircraft {}, {} downwind: too close: even the nearest join is reached {} s after the ghost"  # noqa: E501
-LIMIT = "gap behind aircraft {}: ghost not yet past the search limit TOLSU"
 
 
 def _table(rows: list[dict]) -> pd.DataFrame:
@@ -38,6 +35,7 @@ def _table(rows: list[dict]) -> pd.DataFrame:
         "fuel_saving": NAN,
         "fuel_saved_kg": NAN,
         "co2_saved_kg": NAN,
+        "fallback_code": None,
         "fallback_reason": None,
         "error": None,
     }
@@ -55,8 +53,9 @@ def _ok(saving: float, saved_kg: float, **kw: object) -> dict:
     }
 
 
-def _no(reason: str, **kw: object) -> dict:
-    return {"ars_feasible": False, "fallback_reason": reason, **kw}
+def _no(code: str, **kw: object) -> dict:
+    """An infeasible case: its code, and a message that is never read back."""
+    return {"ars_feasible": False, "fallback_code": code, "fallback_reason": f"{code}: 42 s", **kw}
 
 
 @pytest.fixture
@@ -66,9 +65,9 @@ def results() -> pd.DataFrame:
             _ok(0.5, 100.0, aircraft_to_gap=2),
             _ok(0.6, 200.0, aircraft_to_gap=3),
             _ok(0.7, 300.0, aircraft_to_gap=4),
-            _no(CLOSE.format(4, "right", 8) + "; " + CLOSE.format(4, "left", 9), aircraft_to_gap=5),
-            _no(LIMIT.format(6), aircraft_to_gap=6),
-            _no(LIMIT.format(7), aircraft_to_gap=7),
+            _no("too_close", aircraft_to_gap=5),
+            _no("search_limit", aircraft_to_gap=6),
+            _no("search_limit", aircraft_to_gap=7),
             {"ars_feasible": False, "error": "boom", "aircraft_to_gap": 8},
         ]
     )
@@ -92,13 +91,11 @@ def test_counts_and_savings(results: pd.DataFrame) -> None:
     assert expected["co2_saved_kg"] == pytest.approx(316.0)
 
 
-def test_fallback_reasons_grouped_without_numbers(results: pd.DataFrame) -> None:
-    reasons = summarize_sweep(results)["fallback_reasons"]
-    assert reasons == {
-        "ghost not yet past the search limit TOLSU": 2,
-        "too close: even the nearest join is reached N s after the ghost": 1,
-    }
-    assert reason_class(CLOSE.format(2, "left", 108)) == reason_class(CLOSE.format(9, "right", 4))
+def test_infeasible_cases_are_counted_by_code_not_by_message(results: pd.DataFrame) -> None:
+    summary = summarize_sweep(results)
+    assert summary["fallback_codes"] == {"search_limit": 2, "too_close": 1}
+    text = summary_markdown(summary, sensitivity(results))
+    assert "- 2 × search_limit: the ghost has not yet passed the search limit" in text
 
 
 def test_varied_lists_only_varied_parameters(results: pd.DataFrame) -> None:
@@ -168,7 +165,7 @@ def _reject(name: str) -> None:
 
 
 NO_FEASIBLE = {
-    "all-infeasible": _table([_no("x", spacing_s=90.0), _no("y", spacing_s=150.0)]),
+    "all-infeasible": _table([_no("t1", spacing_s=90.0), _no("conflict", spacing_s=150.0)]),
     "empty-rows": _table([]),
     "no-columns": pd.DataFrame(),
 }
@@ -193,4 +190,4 @@ def test_write_summary_without_feasible_case(tmp_path: Path) -> None:
     assert len(paths) == 5
     summary = json.loads((tmp_path / "summary.json").read_text(), parse_constant=_reject)
     assert summary["feasible_fraction"] == 0.0
-    assert summary["fallback_reasons"] == {"x": 1, "y": 1}
+    assert summary["fallback_codes"] == {"t1": 1, "conflict": 1}

@@ -6,15 +6,18 @@ integrates dynamics (the engine builds the reference trajectory and the aircraft
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any, Protocol
+from typing import Any, Literal, Protocol
 
 import numpy as np
 import numpy.typing as npt
 
 from arsim.airspace import Procedure, Waypoint
+from arsim.atc.decision import Infeasible
 from arsim.paths import ReferenceTrajectory
+from arsim.performance import PerformanceModel
 
 
 @dataclass(frozen=True)
@@ -35,6 +38,9 @@ class MissedApproachContext:
     speed: float
     flow: Sequence[ReferenceTrajectory | None]
     spacing_s: float
+    performance: PerformanceModel | None = None
+    mass_kg: float = math.nan
+    delta_temp_k: float = 0.0
 
 
 class TrailRule(Protocol):
@@ -67,6 +73,13 @@ class Clearance:
     trail: TrailRule | None = None
     """How the separation monitor places the aircraft in the sequence (None: as any
     arrival, with the climb-out and in-trail fields above)."""
+    phase: Literal["missed_approach", "reinjection"] = "missed_approach"
+    """What the aircraft flies: a missed approach (back to the approach), or a
+    reinjection into the flow (the engine records it in that phase)."""
+    join_fix: str | None = None
+    """Reinjection: the waypoint where the aircraft joins the flow (its timing is kept)."""
+    fallback: Infeasible | None = None
+    """Why a reinjection was not possible, when this clearance replaces one."""
 
 
 class MissedApproachPolicy(Protocol):

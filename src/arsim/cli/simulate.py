@@ -45,6 +45,13 @@ def simulate(
     t1_s: Annotated[
         float, typer.Option(help="ARS: no reinjection into a gap closer than T1 behind, s.")
     ] = 240.0,
+    gap: Annotated[
+        str,
+        typer.Option(
+            help="ARS: 'designated' offers only the gap k aircraft behind (as arsim paper); "
+            "'any' every gap of the flow and the room behind its last aircraft."
+        ),
+    ] = "designated",
     plot: Annotated[bool, typer.Option(help="Also draw DIR/maneuver.png (top view).")] = False,
 ) -> None:
     """Fly the arrival flow with one missed approach; write the 1 Hz records and a summary."""
@@ -67,6 +74,7 @@ def simulate(
         mass_kg=mass_kg,
         constant_mass=not variable_mass,
         t1_s=t1_s,
+        gap=gap,  # type: ignore[arg-type]
     )
     sim = Simulation(scenario)
     err = Console(stderr=True)
@@ -88,21 +96,24 @@ def simulate(
     if missed_approach == "ars":
         rein = summary["reinjection"]
         if rein is None:
-            con.print(f"ARS not possible, conventional flown: {summary['fallback_reason']}")
+            con.print(f"ARS not possible, the conventional procedure was flown: "
+                      f"{summary['fallback_reason']}")  # fmt: skip
         else:
-            gap = rein["gap"]
+            g = rein["gap"]
             join_nm = rein["reinjection_point"]["distance_to_threshold_m"] / NM
             con.print(
-                f"ARS: gap behind aircraft {gap['leader']} ({rein['aircraft_between']} aircraft "
-                f"between), joined {join_nm:.1f}"
-                f" NM from the threshold, {rein['side']} downwind; timing error "
-                f"{rein['timing_error_s']:.1f} s"
+                f"ARS ({gap} gap): gap behind aircraft {g['leader']} "
+                f"({rein['aircraft_between']} aircraft between); {rein['maneuver_name']}; "
+                f"joined {join_nm:.1f} NM from the threshold; timing error "
+                f"{rein['timing_error_s']:.1f} s; {rein['alternatives']} other maneuver(s) "
+                "also met the slot"
             )
     if summary["mapt_to_mapt_s"] is not None:
         con.print(
-            f"{summary['missed_approach']} missed approach of aircraft "
-            f"{summary['missed_aircraft']}: "
-            f"MAPt to MAPt {summary['mapt_to_mapt_s']:.0f} s "
+            f"{summary['missed_approach_flown']} missed approach of aircraft "
+            f"{summary['missed_aircraft']}"
+            f"{' (ars requested)' if summary['missed_approach_flown'] != missed_approach else ''}"
+            f": MAPt to MAPt {summary['mapt_to_mapt_s']:.0f} s "
             f"({summary['mapt_to_mapt_s'] / 60:.1f} min), "
             f"{summary['mapt_to_mapt_fuel_kg']:.0f} kg fuel, {summary['co2_kg']:.0f} kg CO2"
         )

@@ -9,6 +9,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
+from arsim.atc.decision import Infeasible
 from arsim.performance import co2_from_fuel
 from arsim.sim import SimulationResult, summarize
 from arsim.units import NM
@@ -16,7 +17,8 @@ from arsim.units import NM
 SAVINGS_COLUMNS = [
     "ars_feasible", "conventional_time_s", "ars_time_s", "time_saving", "conventional_fuel_kg",
     "ars_fuel_kg", "fuel_saving", "fuel_saved_kg", "co2_saved_kg", "ars_join_distance_nm",
-    "ars_timing_error_s", "conflicts_involving_aborting", "fallback_reason",
+    "ars_timing_error_s", "conflicts_involving_aborting", "fallback_code", "fallback_rule",
+    "fallback_margin", "fallback_unit", "fallback_reason", "ars_maneuver", "ars_alternatives",
 ]  # fmt: skip
 
 
@@ -40,11 +42,11 @@ def ars_outcome(result: SimulationResult, *, any_gap: bool = False) -> dict[str,
     it is not feasible."""
     k = result.scenario.aircraft_to_gap
     if fell_back(result):
-        reason = result.clearance.details.get("fallback_reason") if result.clearance else None
+        why = result.clearance.fallback if result.clearance else None
         return {
             "feasible": False, "time_s": math.nan, "fuel_kg": math.nan, "join_nm": math.nan,
-            "timing_error_s": math.nan, "conflicts": 0, "fallback_reason": reason,
-            "aircraft_between": None,
+            "timing_error_s": math.nan, "conflicts": 0, **_fallback(why),
+            "aircraft_between": None, "maneuver": None, "alternatives": None,
         }  # fmt: skip
     s = summarize(result)
     rein = s.get("reinjection")
@@ -63,8 +65,27 @@ def ars_outcome(result: SimulationResult, *, any_gap: bool = False) -> dict[str,
         "conflicts": sum(
             a1 in (c["aircraft_a"], c["aircraft_b"]) for c in s["separation"]["conflicts"]
         ),
-        "fallback_reason": None if feasible else (s.get("fallback_reason") or "another gap"),
+        **(_fallback(None) if feasible else _another_gap(between)),
+        "maneuver": rein["maneuver_name"] if rein is not None and feasible else None,
+        "alternatives": rein["alternatives"] if rein is not None and feasible else None,
     }
+
+
+def _fallback(why: Infeasible | None) -> dict[str, Any]:
+    """The typed reason ARS was not flown, as the table's columns."""
+    if why is None:
+        return {"fallback_code": None, "fallback_rule": None, "fallback_margin": math.nan,
+                "fallback_unit": None, "fallback_reason": None}  # fmt: skip
+    margin = math.nan if why.margin is None else why.margin
+    return {"fallback_code": why.code, "fallback_rule": why.rule, "fallback_margin": margin,
+            "fallback_unit": why.unit or None, "fallback_reason": why.message()}  # fmt: skip
+
+
+def _another_gap(between: int | None) -> dict[str, Any]:
+    """ARS took a gap other than the case's (only when any gap was offered)."""
+    return _fallback(
+        Infeasible("no_gap", "gap", None, "", f"reinjected into another gap ({between} between)")
+    )
 
 
 def savings_row(conv: dict[str, Any], ars: dict[str, Any]) -> dict[str, Any]:
@@ -83,5 +104,11 @@ def savings_row(conv: dict[str, Any], ars: dict[str, Any]) -> dict[str, Any]:
         "ars_join_distance_nm": ars["join_nm"],
         "ars_timing_error_s": ars["timing_error_s"],
         "conflicts_involving_aborting": ars["conflicts"],
+        "fallback_code": ars["fallback_code"],
+        "fallback_rule": ars["fallback_rule"],
+        "fallback_margin": ars["fallback_margin"],
+        "fallback_unit": ars["fallback_unit"],
         "fallback_reason": ars["fallback_reason"],
+        "ars_maneuver": ars["maneuver"],
+        "ars_alternatives": ars["alternatives"],
     }

@@ -46,7 +46,7 @@ class PaperStudy:
     procedure: str = "lemg-rwy13"
     dt_s: float = 1.0
     t1_s: float = 240.0
-    ars: ArsSettings = field(default_factory=lambda: ArsSettings(use_flow_end=False))
+    ars: ArsSettings = field(default_factory=ArsSettings)
 
     def cases(self) -> list[tuple[float, int]]:
         """(Ts, k) of every case, k from 1 (the gap right behind the next aircraft)."""
@@ -74,7 +74,9 @@ class PaperStudy:
         sc = self.scenario(spacing_s, k, missed_approach)
         policy = None
         if missed_approach == "ars":
-            policy = AircraftReinjectionSystem(replace(self.ars, t1_s=self.t1_s))
+            policy = AircraftReinjectionSystem(
+                replace(self.ars, t1_s=self.t1_s, gap="designated", designated_leader=sc.gap_leader)
+            )
         return Simulation(
             sc,
             policy=policy,

@@ -7,8 +7,10 @@ from typing import Any
 
 import pandas as pd
 
+from arsim.atc.ars import SHAPES, ArsSettings
+from arsim.atc.decision import CODES
 from arsim.experiments.paper import EXAMPLE, Example, PaperStudy
-from arsim.units import NM
+from arsim.units import FT, KT, NM
 
 PAPER_FUEL_SAVING = (0.55, 0.90)
 PAPER_TIME_SAVING_MIN = 0.50
@@ -89,13 +91,38 @@ def markdown_table(table: pd.DataFrame) -> str:
 
 
 def _reasons(table: pd.DataFrame) -> list[str]:
-    """Why ARS was not feasible, one line per infeasible (Ts, k), shortened."""
-    out = []
-    for r in table[~table.ars_feasible].itertuples():
-        reason = str(r.fallback_reason or "")
-        first = reason.split("; ")[0]
-        out.append(f"- Ts = {r.spacing_s:g} s, k = {r.aircraft_to_gap}: {first}")
+    """The infeasible (Ts, k) grouped by code: what it means, then each case's binding
+    rule, margin and the sentence behind it."""
+    out: list[str] = []
+    bad = table[~table.ars_feasible]
+    for code, group in bad.groupby("fallback_code", sort=False):
+        cases = ", ".join(f"{r.spacing_s:g}/{r.aircraft_to_gap}" for r in group.itertuples())
+        out += ["", f"**{code}** ({len(group)}: Ts/k = {cases}): {CODES.get(str(code), '')}.", ""]
+        for r in group.itertuples():
+            margin = (
+                ""
+                if pd.isna(r.fallback_margin)
+                else f", missed by {r.fallback_margin:.1f} {r.fallback_unit or ''}".rstrip()
+            )
+            out.append(
+                f"- Ts = {r.spacing_s:g} s, k = {r.aircraft_to_gap}: rule `{r.fallback_rule}`"
+                f"{margin}; {r.fallback_reason}"
+            )
     return out
+
+
+def _circuit(ars: ArsSettings) -> str:
+    """The family of maneuvers searched, in one sentence."""
+    shapes = ", ".join(SHAPES)
+    return (
+        f"- ARS maneuvers searched: {shapes} joins, left and right, at "
+        f"{', '.join(f'{v / KT:.0f}' for v in ars.speeds_mps)} kt, climb-outs of "
+        f"{', '.join(f'{d / NM:g}' for d in ars.climb_outs_m)} NM on the runway track, the "
+        f"downwind {ars.radar_offset_m / NM:g} NM out at the join's level or as tight as the "
+        f"turns allow {ars.vertical_step_m / FT:.0f} ft above it; joined no lower than "
+        f"{ars.min_join_height_m / FT:.0f} ft above the threshold; the cheapest in predicted "
+        "fuel that keeps separation is flown. Only the gap k aircraft behind is offered."
+    )
 
 
 def side_by_side(tables: dict[str, pd.DataFrame]) -> list[str]:
@@ -146,10 +173,7 @@ def report(
         f"- Spacings Ts: {', '.join(f'{t:g}' for t in study.spacings)} s; aircraft to the gap "
         f"k: 1 to {study.max_aircraft_to_gap}; T1 = {study.t1_s:g} s; step {study.dt_s:g} s; "
         f"mass {c.reference_mass:.0f} kg, constant (as the paper).",
-        f"- ARS circuit: climb-out {ars.climb_out_m / NM:g} NM on the runway track, downwind "
-        f"{ars.lateral_offset_m / NM:g} NM from the approach course at the missed-approach "
-        f"climb speed, join no closer than {ars.min_join_distance_m / NM:g} NM; only the gap "
-        "k aircraft behind is offered.",
+        _circuit(ars),
         f"- Wall time of this run: {wall_s:.0f} s.",
         "",
         "## The paper's claims and this run",
@@ -170,12 +194,10 @@ def report(
         f"A320: wing area {c.wing_area:g} m2 where the paper quotes 122.6 m2. Absolute fuel "
         "figures differ from the paper's; the savings, ratios of two flights of the same "
         "model, much less. Run with `--bada-dir` on licensed files to compare.",
-        "- ARS is not feasible everywhere. The circuit (climb-out, crosswind, downwind at "
-        "3.5 NM, base) needs a ghost at least about 5 minutes behind to reach the nearest "
-        "join point at 4 NM; a ghost not yet past the IAF (TOLSU, the paper's search limit) "
-        "is not searched; a plan predicted to conflict is refused. The paper does not give "
-        "its circuit; these cases are reported, not dropped:",
-        "",
+        "- ARS is not feasible everywhere. The paper gives neither its maneuver nor its "
+        "feasible cases; arsim searches a family of circuits (above) and reports each case "
+        "it cannot serve with the rule that bound and by how much the best attempt missed "
+        "it, grouped by code:",
         *_reasons(table),
         "",
         *(

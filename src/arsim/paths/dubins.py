@@ -204,6 +204,11 @@ def word_segments(
     a, b, r = _pose(start, "start"), _pose(end, "end"), _radius(radius)
     if word not in WORDS:
         raise InputRangeError(f"unknown Dubins word {word!r}, expected one of {WORDS}")
+    return _segments(a, b, r, word)
+
+
+def _segments(a: Pose, b: Pose, r: float, word: str) -> tuple[float, ...] | None:
+    """Segment lengths of ``word`` between validated poses a and b at radius r, m."""
     sign = _SIGN[word[0]]
     if word[1] == "S":
         return _csc_same(a, b, r, sign) if word[0] == word[2] else _csc_opposite(a, b, r, sign)
@@ -231,13 +236,14 @@ def shortest_path(start: Sequence[float], end: Sequence[float], radius: float) -
     a, b, r = _pose(start, "start"), _pose(end, "end"), _radius(radius)
     if _same_point(a, b[0], b[1], r) and _mod2pi(b[2] - a[2]) == 0.0:
         return DubinsPath(a, "LSL", (0.0, 0.0, 0.0), r)
-    best: DubinsPath | None = None
+    best: tuple[str, tuple[float, ...]] | None = None
+    best_length = math.inf
     for word in WORDS:
-        path = word_path(start, end, radius, word)
-        if path is not None and (best is None or path.length < best.length):
-            best = path
+        segments = _segments(a, b, r, word)
+        if segments is not None and (best is None or float(sum(segments)) < best_length):
+            best, best_length = (word, segments), float(sum(segments))
     assert best is not None  # LSL and RSR always exist
-    return best
+    return DubinsPath(a, best[0], best[1], r)
 
 
 def _same_point(start: Pose, px: float, py: float, r: float) -> bool:

@@ -41,9 +41,9 @@ from arsim.paths.dubins import (
     DubinsPath,
     path_to_point,
     shortest_path,
-    turn_radius,
 )
 from arsim.paths.segments import FloatArray, Pose, SegmentTable, advance, locate
+from arsim.units import G0
 
 if TYPE_CHECKING:
     from arsim.airspace.waypoint import Waypoint
@@ -137,6 +137,64 @@ def _speed_pieces(
     return s0, v0, acc
 
 
+def plan_legs(
+    targets: Sequence[Waypoint],
+    pose: Pose,
+    v_start: float,
+    bank: float = NOMINAL_BANK,
+    *,
+    transit_only: bool = False,
+) -> list[DubinsPath]:
+    """The Dubins leg to each waypoint in turn from ``pose``, as the reference flies them.
+
+    A leg's turn is flown at its start, before the speed change towards the leg's
+    waypoint speed is done: its radius is that of the faster of the two speeds, so the
+    ideal aircraft never banks beyond ``bank`` (a slower leg would need more).
+    """
+    legs: list[DubinsPath] = []
+    v_turn = v_start
+    if not 0.0 < bank < 0.5 * math.pi:
+        raise InputRangeError("bank angle must be in (0, 90) degrees", field="bank")
+    g_tan = G0 * math.tan(bank)  # R = V^2 / (g0 tan(bank)), as turn_radius
+    for wp in targets:
+        v = max(v_turn, wp.speed)
+        radius = v * v / g_tan
+        course = getattr(wp, "course", math.nan)
+        if math.isfinite(course):
+            leg = shortest_path(pose, (wp.x, wp.y, course), radius)
+            heading = course
+        else:
+            leg = path_to_point(pose, (wp.x, wp.y), radius, transit_only=transit_only)
+            heading = leg.end[2]
+        legs.append(leg)
+        pose = (wp.x, wp.y, heading)
+        v_turn = wp.speed
+    return legs
+
+
+def schedule_duration(
+    lengths: Sequence[float],
+    speeds: Sequence[float],
+    v_start: float,
+    max_accel: float = DEFAULT_MAX_ACCEL,
+    late: Sequence[bool] | None = None,
+) -> float:
+    """Time to fly legs of ``lengths`` (m) at the reference's speed rule, s.
+
+    The same pieces as :class:`ReferenceTrajectory` (v^2 = v0^2 + 2 a s on each piece,
+    dt = 2 ds / (v0 + v1)), in scalar arithmetic for planners that try many routes.
+    """
+    s0, v0, acc = _speed_pieces(lengths, speeds, v_start, max_accel, late)
+    ends = [*s0[1:], float(sum(lengths))]
+    total = 0.0
+    for s, e, v, a in zip(s0, ends, v0, acc, strict=True):
+        ds = e - s
+        if ds > 0.0:
+            v1 = math.sqrt(max(v * v + 2.0 * a * ds, 0.0))
+            total += 2.0 * ds / (v + v1)
+    return total
+
+
 def _geometry(legs: Sequence[DubinsPath], leg_s0: FloatArray) -> SegmentTable:
     """The positive-length segments of all legs end to end, as one table from distance 0."""
     parts = []
@@ -204,21 +262,7 @@ class ReferenceTrajectory:
         self.max_accel = float(max_accel)
         self._t0 = float(t0)
 
-        # A leg's turn is flown at its start, before the speed change towards the leg's
-        # waypoint speed is done: its radius is that of the faster of the two speeds, so
-        # the ideal aircraft never banks beyond ``bank`` (a slower leg would need more).
-        legs: list[DubinsPath] = []
-        v_turn = v_start
-        for wp in targets:
-            radius = float(turn_radius(max(v_turn, wp.speed), bank))
-            course = getattr(wp, "course", math.nan)
-            if math.isfinite(course):
-                leg = shortest_path(pose, (wp.x, wp.y, course), radius)
-            else:
-                leg = path_to_point(pose, (wp.x, wp.y), radius, transit_only=transit_only)
-            legs.append(leg)
-            pose = (wp.x, wp.y, leg.end[2])
-            v_turn = wp.speed
+        legs = plan_legs(targets, pose, v_start, bank, transit_only=transit_only)
         self.legs: tuple[DubinsPath, ...] = tuple(legs)
         lengths = [leg.length for leg in legs]
         leg_s0 = np.concatenate(([0.0], np.cumsum(lengths)))
@@ -305,6 +349,11 @@ class ReferenceTrajectory:
     def etas(self) -> FloatArray:
         """Time, s, at which each waypoint of the sequence is reached."""
         return self._t0 + self._wp_tau
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        """The names of the waypoints of the sequence, in order."""
+        return tuple(wp.name for wp in self.waypoints)
 
     def eta(self, name: str) -> float:
         """Time, s, at which the waypoint named ``name`` is reached (first occurrence)."""

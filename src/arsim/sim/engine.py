@@ -17,14 +17,13 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from arsim.airspace import Procedure, load_procedure
-from arsim.atc.ars import AUX_NAMES, AircraftReinjectionSystem, ArsSettings
 from arsim.atc.missed_approach import (
     Clearance,
-    ConventionalMissedApproach,
     MissedApproachContext,
     MissedApproachPolicy,
     TrailRule,
 )
+from arsim.atc.policies import make_policy
 from arsim.errors import ArsimUserError
 from arsim.flight import Fleet, FlightLimits, RouteTable
 from arsim.paths import ReferenceTrajectory
@@ -104,10 +103,11 @@ class Simulation:
                 f"{c.min_mass:.0f}-{c.max_mass:.0f} kg",
                 field="--mass-kg",
             )
-        self.policy = policy or (
-            AircraftReinjectionSystem(ArsSettings(t1_s=sc.t1_s))
-            if sc.missed_approach == "ars"
-            else ConventionalMissedApproach()
+        self.policy = policy or make_policy(
+            "conventional" if sc.missed_approach == "none" else sc.missed_approach,
+            t1_s=sc.t1_s,
+            gap=sc.gap,
+            designated_leader=sc.gap_leader,
         )
         self.limits = limits or FlightLimits()
         self.until = until
@@ -232,7 +232,11 @@ class Simulation:
             self._missed_approach(i)
         elif name == mapt and self.phase[i] != APPROACH and result.back_at is None:
             result.back_at = (t, fuel)
-        elif name == AUX_NAMES[2] and self.phase[i] == REINJECTION:
+        elif (
+            self.phase[i] == REINJECTION
+            and result.clearance is not None
+            and name == result.clearance.join_fix
+        ):
             result.reinjected_at = t
         elif last:
             result.landed[i] = t
@@ -257,6 +261,9 @@ class Simulation:
             float(f.gs[g]),
             tuple(self.references),
             self.scenario.spacing_s,
+            performance=self.performance,
+            mass_kg=float(f.mass[g]),
+            delta_temp_k=float(f.dtemp[g]),
         )
         clearance = self.policy.clearance(ctx)
         self.result.clearance = clearance
@@ -272,7 +279,7 @@ class Simulation:
             self.climb_d0[i] = remaining
         if clearance.trail is not None:
             self.trail_rules[g] = clearance.trail
-        self.phase[i] = REINJECTION if clearance.procedure == "ars" else MISSED_APPROACH
+        self.phase[i] = REINJECTION if clearance.phase == "reinjection" else MISSED_APPROACH
 
 
 @dataclass

@@ -10,6 +10,7 @@ from typing import Literal
 from arsim.errors import InputRangeError
 
 MissedApproachName = Literal["conventional", "ars", "none"]
+GapName = Literal["designated", "any"]
 
 
 @dataclass(frozen=True)
@@ -41,6 +42,9 @@ class Scenario:
     delta_temp_k: float = 0.0
     t1_s: float = 240.0
     """ARS: no reinjection into a gap closer than T1 behind the aborting aircraft, s."""
+    gap: GapName = "designated"
+    """ARS: ``designated`` offers only the gap k aircraft behind (the paper's study);
+    ``any`` every gap of the flow and the room behind its last aircraft."""
     spacing_jitter_s: float = 0.0
     """Each aircraft enters an extra U(0, J) s after its predecessor (0: the paper's flow)."""
     seed: int = 0
@@ -64,6 +68,8 @@ class Scenario:
                 f"must be conventional, ars or none, got {self.missed_approach!r}",
                 field="--missed-approach",
             )
+        if self.gap not in ("designated", "any"):
+            raise InputRangeError(f"must be designated or any, got {self.gap!r}", field="--gap")
         if self.performance not in ("bada3", "openap"):
             raise InputRangeError(
                 f"must be bada3 or openap, got {self.performance!r}", field="--performance"

@@ -76,6 +76,7 @@ def summarize(result: SimulationResult, records: pd.DataFrame | None = None) -> 
         "entry_times_s": [float(t) for t in result.flow.entry_times],
         "missed_aircraft": sc.missed_index if sc.missed_approach != "none" else None,
         "missed_approach": sc.missed_approach,
+        "missed_approach_flown": None if result.clearance is None else result.clearance.procedure,
         "mapt_to_mapt_s": None,
         "mapt_to_mapt_fuel_kg": None,
         "co2_kg": None,
@@ -101,15 +102,31 @@ def _reinjection(result: SimulationResult) -> dict[str, Any]:
     """The ``reinjection`` object (or null and the ``fallback_reason``) of an ARS run."""
     clearance = result.clearance
     if clearance is None:
-        return {"reinjection": None, "fallback_reason": "no missed approach was flown"}
-    if clearance.procedure != "ars":
-        return {"reinjection": None, "fallback_reason": clearance.details.get("fallback_reason")}
+        return {
+            "reinjection": None,
+            "fallback_code": "no_missed_approach",
+            "fallback": None,
+            "fallback_reason": "no missed approach was flown",
+        }
+    if clearance.phase != "reinjection":
+        why = clearance.fallback
+        return {
+            "reinjection": None,
+            "fallback_code": None if why is None else why.code,
+            "fallback": None if why is None else why.to_dict(),
+            "fallback_reason": None if why is None else why.message(),
+        }
     details = dict(clearance.details)
     flown = result.reinjected_at
     details["ghost_id"] = GHOST_ID
     details["flown_arrival_s"] = flown
     details["timing_error_s"] = None if flown is None else flown - details["predicted_arrival_s"]
-    return {"reinjection": details, "fallback_reason": None}
+    return {
+        "reinjection": details,
+        "fallback_code": None,
+        "fallback": None,
+        "fallback_reason": None,
+    }
 
 
 def write_outputs(result: SimulationResult, out_dir: Path) -> dict[str, Any]:

@@ -14,7 +14,6 @@ from typing import Any
 import pandas as pd
 
 from arsim.airspace import load_procedure
-from arsim.atc.ars import AircraftReinjectionSystem, ArsSettings
 from arsim.experiments.outcomes import (
     SAVINGS_COLUMNS,
     ars_outcome,
@@ -29,7 +28,9 @@ from arsim.sweep.spec import SweepSpec
 
 RESULT_COLUMNS = [*CASE_COLUMNS, *SAVINGS_COLUMNS, "aircraft_between", "error"]
 """One row per case: its parameters, then what its two runs measured."""
-TEXT_COLUMNS = ("fallback_reason", "error")
+TEXT_COLUMNS = (
+    "fallback_code", "fallback_rule", "fallback_unit", "fallback_reason", "ars_maneuver", "error",
+)  # fmt: skip
 """Columns of text or None."""
 
 
@@ -47,19 +48,18 @@ def simulations(
 ) -> list[Simulation]:
     """Two simulations per case, conventional then ARS, sharing one model and procedure.
 
-    ARS is offered the gaps of the flow (not the room behind its last aircraft, which a
-    real flow would fill); ``stop_on_fallback``: an ARS run that falls back stops there.
+    ARS is offered the designated gap (the scenario's default, as in the paper's study:
+    not the room behind the last aircraft, which a real flow would fill);
+    ``stop_on_fallback``: an ARS run that falls back stops there.
     """
     procedure_name, bada_dir = resolve(spec, base_dir)
     performance = load_performance(spec.performance, spec.aircraft, bada_dir)
     procedure = load_procedure(procedure_name)
-    ars = ArsSettings(t1_s=spec.t1_s, use_flow_end=False)
     return [
         Simulation(
             scenario(spec, case, name, procedure_name),
             procedure=procedure,
             performance=performance,
-            policy=AircraftReinjectionSystem(ars) if name == "ars" else None,
             until=fell_back if name == "ars" and stop_on_fallback else None,
         )
         for _, case in cases.iterrows()
@@ -88,7 +88,8 @@ def _row(case: pd.Series, conv: SimulationResult, ars: SimulationResult) -> dict
     error = conv.error or ars.error
     if error is not None:
         row.update({name: math.nan for name in SAVINGS_COLUMNS})
-        row.update(ars_feasible=False, fallback_reason=None, aircraft_between=None, error=error)
+        row.update(ars_feasible=False, fallback_code=None, fallback_reason=None,
+                   aircraft_between=None, error=error)  # fmt: skip
         return row
     outcome = ars_outcome(ars, any_gap=True)
     row.update(savings_row(conventional_outcome(conv), outcome))

@@ -11,13 +11,13 @@ from __future__ import annotations
 
 import json
 import math
-import re
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pandas as pd
 
+from arsim.atc.decision import CODES
 from arsim.atomic import atomic_write_bytes
 from arsim.plots.paper import new_figure, save
 from arsim.sweep.cases import PARAMETERS
@@ -27,13 +27,11 @@ if TYPE_CHECKING:
 
 
 SAVINGS = ("time_saving", "fuel_saving", "fuel_saved_kg", "co2_saved_kg")
-_COLUMNS = (*PARAMETERS, "ars_feasible", *SAVINGS, "fallback_reason", "error")
+_COLUMNS = (*PARAMETERS, "ars_feasible", *SAVINGS, "fallback_code", "fallback_reason", "error")
 SENSITIVITY_COLUMNS = [
     "parameter", "spearman_fuel_saving", "spearman_time_saving", "feasible_fraction_low",
     "feasible_fraction_high", "fuel_saving_median_low", "fuel_saving_median_high",
 ]  # fmt: skip
-_PREFIX = re.compile(r"^gap behind aircraft \d+(, \w+ downwind)?: ")
-_NUMBER = re.compile(r"\d+(\.\d+)?")
 
 
 def _prepare(results: pd.DataFrame) -> tuple[pd.DataFrame, np.ndarray, np.ndarray]:
@@ -59,10 +57,9 @@ def _stats(values: pd.Series) -> dict[str, float | None]:
     return {"median": float(median), "p5": float(p5), "p95": float(p95), "mean": float(v.mean())}
 
 
-def reason_class(reason: str) -> str:
-    """A fallback reason without the gaps' prefixes and numbers (N), its parts deduplicated."""
-    parts = (_NUMBER.sub("N", _PREFIX.sub("", p.strip())) for p in reason.split(";"))
-    return "; ".join(dict.fromkeys(parts))
+def _codes(counts: dict[str, int]) -> list[str]:
+    """One line per fallback code: how many cases, and what the code means."""
+    return [f"- {n} × {code}: {CODES.get(code, '')}" for code, n in counts.items()] or ["none"]
 
 
 def summarize_sweep(results: pd.DataFrame) -> dict[str, Any]:
@@ -77,7 +74,7 @@ def summarize_sweep(results: pd.DataFrame) -> dict[str, Any]:
     for col in ("fuel_saved_kg", "co2_saved_kg"):
         saved = np.where(feasible, df[col].to_numpy(float), 0.0)[ok]
         expected[col] = _num(np.nanmean(saved)) if np.isfinite(saved).any() else None
-    reasons = df.loc[ok, "fallback_reason"].dropna().astype(str).map(reason_class)
+    reasons = df.loc[ok & ~feasible, "fallback_code"].dropna().astype(str)
     return {
         "cases": len(df),
         "failed": int((~ok).sum()),
@@ -85,7 +82,7 @@ def summarize_sweep(results: pd.DataFrame) -> dict[str, Any]:
         "feasible_fraction": float(feasible.sum() / n_ok) if n_ok else None,
         **{col: _stats(df.loc[feasible, col]) for col in SAVINGS},
         "expected_per_missed_approach": expected,
-        "fallback_reasons": {str(k): int(v) for k, v in reasons.value_counts().items()},
+        "fallback_codes": {str(k): int(v) for k, v in reasons.value_counts().items()},
         "varied": _varied(df),
     }
 
@@ -198,9 +195,9 @@ def summary_markdown(summary: dict[str, Any], table: pd.DataFrame) -> str:
         f"Expected saving per missed approach (infeasible cases save 0): "
         f"{_fmt(e['fuel_saved_kg'], 0)} kg fuel, {_fmt(e['co2_saved_kg'], 0)} kg CO2.",
         "",
-        "## Fallback reasons",
+        "## Why ARS was not possible (by code)",
         "",
-        *([f"- {n} × {r}" for r, n in s["fallback_reasons"].items()] or ["none"]),
+        *_codes(s["fallback_codes"]),
         "",
         "## Sensitivity",
         "",

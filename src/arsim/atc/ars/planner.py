@@ -1,0 +1,361 @@
+"""The ARS planner: search the family of maneuvers for the gap's slot, take the cheapest.
+
+For a usable gap (see :mod:`~arsim.atc.ars.gaps`), every maneuver of the family
+(:mod:`~arsim.atc.ars.maneuver`) is timed: the join point slides along the approach
+between the nearest allowed join (the stabilised gate, ``min_join_height_m``) and the
+farthest (the in-trail fix or the search limit, whichever is nearer the threshold); the
+aircraft's arrival at the join grows as the join moves out and the ghost's falls, so
+brentq finds where they meet (the (k + 1) Ts law). A maneuver whose quickest join is
+still late is ``too_close``, one whose longest is still early ``too_far``. The
+maneuvers that meet the slot are ranked by the fuel the performance model predicts on
+their reference, and the cheapest whose prediction keeps separation is cleared; how
+many others met the slot, and how many cheaper ones were refused for a predicted
+conflict, are recorded. Timing uses the reference's own legs and speed rule in scalar
+arithmetic (:func:`~arsim.paths.reference.plan_legs`, ``schedule_duration``), so the
+cleared reference arrives when the search said.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+from typing import Any
+
+import numpy as np
+from scipy.optimize import brentq
+
+from arsim.airspace import Waypoint
+from arsim.atc.ars import gaps as gap_search
+from arsim.atc.ars.gaps import Gap
+from arsim.atc.ars.maneuver import JoinPoint, Maneuver, Start, family
+from arsim.atc.ars.prediction import predicted_fuel, predicted_separation
+from arsim.atc.ars.settings import ArsSettings
+from arsim.atc.ars.trail import TrailMetric
+from arsim.atc.decision import Infeasible, binding
+from arsim.atc.missed_approach import (
+    Clearance,
+    ConventionalMissedApproach,
+    MissedApproachContext,
+)
+from arsim.paths import ReferenceTrajectory
+from arsim.paths.reference import DEFAULT_MAX_ACCEL, plan_legs, schedule_duration
+from arsim.units import KT
+
+SPEED_LIMIT_MPS = 250.0 * KT
+"""ICAO speed limit below FL100 (and Spain's), m/s."""
+
+JOIN_SPEED_TOLERANCE_MPS = 0.5
+"""A maneuver must reach its join at the approach speed there, to this, m/s."""
+
+FIT_GRID = 16
+"""Points on which the farthest join of a shape that does not reach the in-trail fix is
+sought."""
+
+
+@dataclass(frozen=True)
+class Plan:
+    """One reinjection: the maneuver, its waypoints and the reference through them."""
+
+    gap: Gap
+    maneuver: Maneuver
+    waypoints: tuple[Waypoint, ...]
+    reference: ReferenceTrajectory
+    join_distance_m: float
+    """Along-path distance of the join on the approach, m."""
+    distance_to_threshold_m: float
+    predicted_arrival_s: float
+    ghost_arrival_s: float
+    predicted_fuel_kg: float
+    min_horizontal_nm: float
+    alternatives: int
+    """Other maneuvers that also met the slot (ranked behind on fuel)."""
+    refused_for_conflict: int
+    """Cheaper maneuvers that met the slot but were predicted to lose separation."""
+
+    @property
+    def join_fix(self) -> str:
+        return self.waypoints[-1].name
+
+
+@dataclass(frozen=True)
+class _Timed:
+    maneuver: Maneuver
+    s3: float
+    waypoints: tuple[Waypoint, ...]
+
+
+class AircraftReinjectionSystem:
+    """ATC's ARS: a :class:`~arsim.atc.missed_approach.MissedApproachPolicy`.
+
+    ``shapes`` restricts the family to the named registered shapes (default: all).
+    """
+
+    name = "ars"
+
+    def __init__(self, settings: ArsSettings | None = None, shapes: tuple[str, ...] | None = None):
+        self.settings = settings or ArsSettings()
+        self.shapes = shapes
+        self.fallback = ConventionalMissedApproach()
+
+    # -- the policy ---------------------------------------------------------------------
+
+    def clearance(self, ctx: MissedApproachContext) -> Clearance:
+        """The reinjection clearance, or the conventional one with why ARS failed."""
+        findings: list[Infeasible] = []
+        gaps = gap_search.find_gaps(ctx, self.settings)
+        if not gaps:
+            kind = "designated " if self.settings.gap == "designated" else ""
+            findings.append(
+                Infeasible("no_gap", "gap", None, "", f"no {kind}gap of 2 Ts behind the aircraft")
+            )
+        for gap in gaps:
+            refusal = gap_search.check_gap(ctx, gap, self.settings)
+            outcome = refusal or self.plan(ctx, gap)
+            if isinstance(outcome, Plan):
+                return self._clearance(ctx, outcome)
+            findings.append(outcome)
+        why = binding(findings)
+        fallback = self.fallback.clearance(ctx)
+        return replace(
+            fallback,
+            details={"fallback_reason": why.message(), "fallback": why.to_dict()},
+            fallback=why,
+        )
+
+    def find_gaps(self, ctx: MissedApproachContext) -> list[Gap]:
+        return gap_search.find_gaps(ctx, self.settings)
+
+    def maneuvers(self, ctx: MissedApproachContext) -> list[Maneuver]:
+        """The family at the speeds within the aborting aircraft's envelope."""
+        return family(self.settings, self._speeds(ctx), self.shapes)
+
+    # -- planning one gap ---------------------------------------------------------------
+
+    def plan(self, ctx: MissedApproachContext, gap: Gap) -> Plan | Infeasible:
+        """The cheapest separated reinjection into ``gap``, or why there is none."""
+        st, approach = self.settings, gap.ghost
+        s_near, s_far = self.join_range(ctx, approach)
+        if not s_near > s_far:
+            return Infeasible(
+                "no_join_room", "min_join_height_m", s_far - s_near, "m",
+                "the gate is farther out than the in-trail fix", gap.leader,
+            )  # fmt: skip
+        maneuvers = self.maneuvers(ctx)
+        if not maneuvers:
+            return Infeasible(
+                "no_maneuver", "speeds_mps", None, "",
+                "no circuit speed within the aircraft's envelope", gap.leader,
+            )  # fmt: skip
+        start = Start(*ctx.pose, ctx.alt, ctx.speed)
+        findings: list[Infeasible] = []
+        timed: list[_Timed] = []
+        for m in maneuvers:
+            outcome = self._time(ctx, m, approach, start, s_near, s_far)
+            if isinstance(outcome, Infeasible):
+                findings.append(replace(outcome, gap_leader=gap.leader, maneuver=m.name))
+            elif outcome is not None:
+                timed.append(outcome)
+        if not timed:
+            if not findings:
+                return Infeasible(
+                    "no_maneuver", "geometry", None, "",
+                    "no maneuver of the family fits between the gate and the in-trail fix",
+                    gap.leader,
+                )  # fmt: skip
+            return binding(findings)
+        built = sorted(
+            (b for b in (self._build(ctx, gap, t) for t in timed) if b is not None),
+            key=lambda b: b[1],
+        )  # cheapest first
+        refused = 0
+        for n, (t, fuel, ref) in enumerate(built):
+            trail = TrailMetric.of(ref, approach, _remaining(ctx), t.maneuver)
+            sep = predicted_separation(ctx, ref, trail) if st.check_separation else math.nan
+            if isinstance(sep, Infeasible):
+                refused += 1
+                findings.append(replace(sep, gap_leader=gap.leader, maneuver=t.maneuver.name))
+                continue
+            join = t.waypoints[-1].name
+            return Plan(
+                gap=gap, maneuver=t.maneuver, waypoints=t.waypoints, reference=ref,
+                join_distance_m=t.s3, distance_to_threshold_m=approach.length - t.s3,
+                predicted_arrival_s=ref.eta(join),
+                ghost_arrival_s=float(approach.time_at_distance(t.s3)),
+                predicted_fuel_kg=fuel, min_horizontal_nm=sep,
+                alternatives=len(built) - 1 - n, refused_for_conflict=refused,
+            )  # fmt: skip
+        return binding([f for f in findings if f.code == "conflict"])
+
+    def join_range(
+        self, ctx: MissedApproachContext, approach: ReferenceTrajectory
+    ) -> tuple[float, float]:
+        """Nearest and farthest join along the approach, m: the gate, and the farther of
+        the in-trail fix and the search limit from the start of the approach."""
+        s = approach.waypoint_distances
+        names = approach.names
+        fix = max(names.index(gap_search.search_limit(ctx, self.settings)),
+                  names.index(ctx.procedure.in_trail_from.name))  # fmt: skip
+        # Past the turn the approach makes at that fix, where its course is settled.
+        turn = approach.legs[fix].segments[0] if fix < len(approach.legs) else 0.0
+        s_far = float(s[fix]) + float(turn)
+        gate = ctx.procedure.threshold.z + self.settings.min_join_height_m
+        grid = np.linspace(s_far, approach.length, 2048)
+        above = grid[approach.state_at_distance(grid).alt >= gate]
+        s_near = float(above[-1]) if above.size else s_far
+        return s_near, s_far
+
+    # -- steps --------------------------------------------------------------------------
+
+    def _speeds(self, ctx: MissedApproachContext) -> tuple[float, ...]:
+        """Circuit speeds within the envelope: 1.3 Vstall (IC) to 250 kt and VMO, m/s."""
+        lo, hi = 0.0, SPEED_LIMIT_MPS
+        data = ctx.performance.coefficients if ctx.performance is not None else None
+        vstall = getattr(data, "vstall_kcas", None)
+        if isinstance(vstall, dict) and "IC" in vstall:
+            lo = 1.3 * float(vstall["IC"]) * KT
+        vmo = getattr(data, "vmo_kcas", None)
+        if vmo is not None:
+            hi = min(hi, float(vmo) * KT)
+        return tuple(v for v in self.settings.speeds_mps if lo <= v <= hi)
+
+    def _time(
+        self,
+        ctx: MissedApproachContext,
+        m: Maneuver,
+        approach: ReferenceTrajectory,
+        start: Start,
+        s_near: float,
+        s_far: float,
+    ) -> _Timed | Infeasible | None:
+        """Where ``m`` meets the ghost, or why it cannot (None: it fits nowhere)."""
+        track = ctx.procedure.runway.track
+        bank = math.radians(self.settings.bank_deg)
+
+        def route(s: float) -> tuple[Waypoint, ...] | None:
+            st = approach.state_at_distance(s)
+            join = JoinPoint(
+                s, float(st.x), float(st.y), float(st.alt), float(st.heading),
+                float(st.ground_speed),
+            )  # fmt: skip
+            return m.waypoints(start, join, track)
+
+        prefix: dict[tuple[float, ...], list[Any]] = {}
+
+        def late(s: float, wps: tuple[Waypoint, ...]) -> float:
+            # The climb-out and crosswind do not move with the join: plan them once.
+            w1, w2 = wps[0], wps[1]
+            key = (w1.x, w1.y, w1.course, w1.speed, w2.x, w2.y, w2.course, w2.speed)
+            if key not in prefix:
+                prefix.clear()
+                prefix[key] = plan_legs(wps[:2], ctx.pose, start.speed, bank)
+            legs = prefix[key] + plan_legs(wps[2:], (w2.x, w2.y, w2.course), w2.speed, bank)
+            duration = schedule_duration(
+                [leg.length for leg in legs], [w.speed for w in wps], start.speed,
+                DEFAULT_MAX_ACCEL, [False] * (len(wps) - 1) + [True],
+            )  # fmt: skip
+            return ctx.t + duration - float(approach.time_at_distance(s))
+
+        near_route = route(s_near)
+        if near_route is None:
+            return None
+        near = late(s_near, near_route)
+        if near > 0.0:
+            return Infeasible(
+                "too_close", "min_join_height_m", near, "s",
+                f"reaches the nearest join {near:.0f} s after the ghost",
+            )  # fmt: skip
+        far_route = route(s_far)
+        if far_route is None:
+            # The shape does not reach that far out: its farthest join on a coarse grid.
+            for s in np.linspace(s_far, s_near, FIT_GRID)[1:]:
+                far_route = route(float(s))
+                if far_route is not None:
+                    s_far = float(s)
+                    break
+        assert far_route is not None  # it fits at s_near
+        far = late(s_far, far_route)
+        if far < 0.0:
+            return Infeasible(
+                "too_far", "in_trail_from", -far, "s",
+                f"reaches the farthest join {-far:.0f} s before the ghost",
+            )  # fmt: skip
+
+        def mismatch(s: float) -> float:
+            wps = route(s)
+            return math.nan if wps is None else late(s, wps)
+
+        s3 = float(brentq(mismatch, s_far, s_near, xtol=0.5))
+        wps = route(s3)
+        return None if wps is None else _Timed(m, s3, wps)
+
+    def _build(
+        self, ctx: MissedApproachContext, gap: Gap, t: _Timed
+    ) -> tuple[_Timed, float, ReferenceTrajectory] | None:
+        """The maneuver's whole reference (to the threshold) and its predicted fuel; None
+        when the reference reaches the join faster than the approach speed there."""
+        approach = gap.ghost
+        rest = [
+            wp
+            for wp, s in zip(approach.waypoints, approach.waypoint_distances, strict=True)
+            if s > t.s3 + 1.0
+        ]
+        ref = ReferenceTrajectory(
+            [*t.waypoints, *rest],
+            ctx.pose,
+            start_alt=ctx.alt,
+            start_speed=ctx.speed,
+            t0=ctx.t,
+            bank=math.radians(self.settings.bank_deg),
+            arrive_at_speed=(t.waypoints[-1].name,),
+        )
+        join = t.waypoints[-1]
+        at_join = float(
+            ref.state_at_distance(ref.waypoint_distances[len(t.waypoints) - 1]).ground_speed
+        )
+        if at_join > join.speed + JOIN_SPEED_TOLERANCE_MPS:
+            return None
+        until = ref.eta(ctx.procedure.mapt.name)
+        return t, predicted_fuel(ctx, ref, until), ref
+
+    def _clearance(self, ctx: MissedApproachContext, plan: Plan) -> Clearance:
+        join = plan.waypoints[-1]
+        details: dict[str, Any] = {
+            "gap": plan.gap.to_dict(),
+            "aircraft_between": plan.gap.aircraft_between,
+            "ghost_eta_s": plan.gap.ghost.eta_threshold,
+            "maneuver": plan.maneuver.describe(),
+            "maneuver_name": plan.maneuver.name,
+            "side": plan.maneuver.describe().get("side"),
+            "waypoints": [
+                {"name": w.name, "x_m": w.x, "y_m": w.y, "alt_m": w.z, "speed_mps": w.speed}
+                for w in plan.waypoints
+            ],
+            "reinjection_point": {
+                "name": join.name, "x_m": join.x, "y_m": join.y, "alt_m": join.z,
+                "course_deg": math.degrees(join.course) % 360.0,
+                "distance_to_threshold_m": plan.distance_to_threshold_m,
+            },
+            "predicted_arrival_s": plan.predicted_arrival_s,
+            "ghost_arrival_s": plan.ghost_arrival_s,
+            "predicted_fuel_kg": plan.predicted_fuel_kg,
+            "predicted_min_horizontal_nm": plan.min_horizontal_nm,
+            "alternatives": plan.alternatives,
+            "refused_for_conflict": plan.refused_for_conflict,
+        }  # fmt: skip
+        return Clearance(
+            self.name,
+            tuple(plan.reference.waypoints),
+            details,
+            climb_out_to=plan.waypoints[0].name,
+            reference=plan.reference,
+            trail=TrailMetric.of(plan.reference, plan.gap.ghost, _remaining(ctx), plan.maneuver),
+            ghost=plan.gap.ghost,
+            phase="reinjection",
+            join_fix=plan.join_fix,
+        )
+
+
+def _remaining(ctx: MissedApproachContext) -> float:
+    """The aborting aircraft's distance to the threshold on its approach when it aborts, m."""
+    old = ctx.flow[ctx.aircraft]
+    return old.length - float(old.distance_at_time(ctx.t)) if old is not None else 0.0

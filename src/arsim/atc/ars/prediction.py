@@ -1,0 +1,119 @@
+"""What ATC predicts of a plan: its separation from the flow, and the fuel it burns.
+
+Both use the ideal (Dubins) trajectories, the paper's "simulated aircraft". The
+separation check applies the monitor's own rules (:func:`check_separation_arrays` with
+the flow's Ts and the plan's trail rule), so a plan is refused only for a conflict the
+monitor would report of the ideal aircraft.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from arsim.atc.ars.trail import TrailMetric
+from arsim.atc.decision import Infeasible
+from arsim.atc.missed_approach import MissedApproachContext
+from arsim.atc.separation import SeparationMinima, check_separation_arrays, pairwise_distances
+from arsim.paths import ReferenceTrajectory
+from arsim.units import G0, NM
+
+HISTORY_S = 600
+"""How far back before the missed approach the predicted separation check starts, s."""
+
+FUEL_STEP_S = 2.0
+"""Sampling step of the predicted fuel, s."""
+
+
+def predicted_separation(
+    ctx: MissedApproachContext, ref: ReferenceTrajectory, trail: TrailMetric
+) -> float | Infeasible:
+    """Closest horizontal approach (NM) of the plan to traffic not in trail, or its conflict.
+
+    The ideal trajectories of everyone from ``HISTORY_S`` before the missed approach (so
+    the time rule has each leader's history) to the aborting aircraft's landing; the
+    aborting aircraft before the missed approach on its old reference, after it on the plan.
+    """
+    t = np.arange(math.ceil(ctx.t) - HISTORY_S, math.floor(ref.t_end) + 1.0)
+    trail_fix = ctx.procedure.in_trail_from.name
+    rows: list[tuple[np.ndarray, ...]] = []
+    for j, traj in enumerate(ctx.flow):
+        if traj is None:
+            continue
+        tt = t[(t >= traj.t0) & (t <= traj.t_end)]
+        if j == ctx.aircraft:
+            tt = tt[tt < ctx.t]
+        if tt.size == 0:
+            continue
+        names = traj.names
+        start = (
+            float(traj.waypoint_distances[names.index(trail_fix)])
+            if trail_fix in names
+            else math.inf
+        )
+        st = traj.state_at(tt)
+        rows.append(
+            (tt, np.full(tt.size, j), st.x, st.y, st.alt, st.distance >= start,
+             traj.length - st.distance, st.ground_speed)
+        )  # fmt: skip
+    tt = t[t >= ctx.t]
+    st = ref.state_at(tt)
+    on, dist = trail.along(st.distance, tt)
+    rows.append((tt, np.full(tt.size, ctx.aircraft), st.x, st.y, st.alt, on, dist, st.ground_speed))
+    cols = [np.concatenate(c) for c in zip(*rows, strict=True)]
+    report = check_separation_arrays(
+        cols[0], cols[1], cols[2], cols[3], cols[4],
+        on_final=cols[5], dist_to_threshold_m=cols[6], speed_mps=cols[7],
+        minima=SeparationMinima(time_s=ctx.spacing_s),
+    )  # fmt: skip
+    mine = report.involving(ctx.aircraft)
+    mine = mine[mine.t_end_s >= ctx.t]
+    if len(mine):
+        c = mine.iloc[0]
+        other = int(c.aircraft_b if c.aircraft_a == ctx.aircraft else c.aircraft_a)
+        if c.rule == "time":
+            margin, unit = ctx.spacing_s - float(c.min_time_spacing_s), "s"
+            how = f"{float(c.min_time_spacing_s):.0f} s behind in trail"
+        else:
+            margin, unit = 3.0 - float(c.min_horizontal_nm), "NM"
+            how = f"{float(c.min_horizontal_nm):.1f} NM and {float(c.min_vertical_ft):.0f} ft apart"
+        return Infeasible(
+            "conflict", str(c.rule), margin, unit,
+            f"predicted {c.rule} conflict with aircraft {other} at t = {c.t_start_s:.0f} s "
+            f"({how})",
+            other_aircraft=other,
+        )  # fmt: skip
+    ids, in_trail = cols[1], cols[5]
+    after = cols[0] >= ctx.t
+    pairs = pairwise_distances(
+        cols[0][after], ids[after], cols[2][after], cols[3][after], cols[4][after]
+    )
+    mine_rows, both = ids[after] == ctx.aircraft, in_trail[after]
+    involve = (mine_rows[pairs.i] | mine_rows[pairs.j]) & ~(both[pairs.i] & both[pairs.j])
+    if not np.any(involve):
+        return math.inf
+    return float(pairs.horizontal_m[involve].min() / NM)
+
+
+def predicted_fuel(ctx: MissedApproachContext, ref: ReferenceTrajectory, until_s: float) -> float:
+    """Fuel (kg) the performance model burns on the reference from now to ``until_s``.
+
+    Thrust and fuel flow on the ideal aircraft sampled every ``FUEL_STEP_S``: TAS, its
+    rate, path angle, altitude and its rate from the reference, bank atan(V psi_dot / g).
+    """
+    perf = ctx.performance
+    if perf is None:
+        return math.nan
+    t = np.arange(ctx.t, until_s + FUEL_STEP_S, FUEL_STEP_S)
+    st = ref.state_at(t)
+    tas = st.tas
+    tas_rate = np.gradient(tas, FUEL_STEP_S)
+    turn_rate = np.gradient(np.unwrap(st.heading), FUEL_STEP_S)
+    bank = np.arctan(st.ground_speed * np.abs(turn_rate) / G0)
+    gamma = np.arctan2(st.alt_rate, st.ground_speed)
+    thrust = perf.thrust(
+        tas, tas_rate, gamma, st.alt, st.alt_rate, ctx.mass_kg, bank, ctx.delta_temp_k
+    )
+    flow = perf.fuel_flow(tas, st.alt, st.alt_rate, thrust)
+    return float(np.sum(0.5 * (flow[1:] + flow[:-1]) * np.diff(t)))

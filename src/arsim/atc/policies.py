@@ -1,0 +1,33 @@
+"""Missed-approach policies by name: what the engine, the sweep and the CLI choose from.
+
+A policy is made from the scenario's options (T1, the gap rule, the designated gap's
+leader); a new policy is a factory registered here under its name.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+from arsim.atc.ars import AircraftReinjectionSystem, ArsSettings
+from arsim.atc.missed_approach import ConventionalMissedApproach, MissedApproachPolicy
+
+PolicyFactory = Callable[..., MissedApproachPolicy]
+
+
+def _ars(*, t1_s: float = 240.0, gap: str = "designated", designated_leader: int | None = None,
+         **_: Any) -> MissedApproachPolicy:  # fmt: skip
+    settings = ArsSettings(t1_s=t1_s, gap=gap, designated_leader=designated_leader)  # type: ignore[arg-type]
+    return AircraftReinjectionSystem(settings)
+
+
+POLICIES: dict[str, PolicyFactory] = {
+    "conventional": lambda **_: ConventionalMissedApproach(),
+    "ars": _ars,
+}
+"""Every missed-approach policy by the name scenarios and the CLI use."""
+
+
+def make_policy(name: str, **options: Any) -> MissedApproachPolicy:
+    """The policy ``name`` made with ``options`` (each factory takes what it needs)."""
+    return POLICIES[name](**options)

@@ -11,6 +11,7 @@ import re
 import shutil
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 import pytest
 from lxml import etree
@@ -200,7 +201,10 @@ ARGS = {
     "LNAV": r"(ARS\d{3}) ON",
     "VNAV": r"(ARS\d{3}) ON",
     "DEL": r"(ARS\d{3})",
+    "RTA": rf"(ARS\d{{3}}),{NAME},\d{{2}}:\d{{2}}:\d{{2}}\.\d{{2}}",
 }
+SCHEDULE_FIX = re.compile(r"(APV|MAV)\d+")
+"""The fixes an export adds to write arsim's turns and speed changes."""
 LINE = re.compile(r"^(\d{2}):(\d{2}):(\d{2}\.\d{2})>\s*(" + "|".join(ARGS) + r") (.*)$")
 
 
@@ -253,13 +257,19 @@ def test_scn_reinjection_clearance_at_missed_approach(
     t, _, args = lines[i]
     assert args == [acid]
     assert timestamp(t) == timestamp(summary["missed_approach_at_s"])
-    after = [a[1] for _, cmd, a in lines[i + 1 :] if cmd == "ADDWPT" and a[0] == acid]
+    route = [a[1] for _, cmd, a in lines[i + 1 :] if cmd == "ADDWPT" and a[0] == acid]
+    after = [n for n in route if not SCHEDULE_FIX.fullmatch(n)]
     assert after == [waypoint_name(n) for n in summary["clearance"]]
     aux = [w["name"] for w in summary["reinjection"]["waypoints"]]
     assert after == [*aux, "MAPT", "WPRWY13"]
+    assert len(route) > len(after)  # the turns and speed changes, written as fixes
     join = summary["reinjection"]["waypoints"][-1]
     add = next(a for _, cmd, a in lines[i:] if cmd == "ADDWPT" and a[1] == join["name"])
     assert float(add[2]) == pytest.approx(join["alt_m"] / 0.3048, abs=0.5)
+    # The time ARS predicted at the join, as BlueSky's required time of arrival.
+    rta = next(a for t, cmd, a in lines if cmd == "RTA")
+    assert rta[:2] == [acid, join["name"]]
+    assert rta[2] == timestamp(summary["reinjection"]["predicted_arrival_s"])
 
 
 def test_scn_conventional_clearance_resolves(run_dir: Path, tmp_path: Path) -> None:
@@ -273,7 +283,8 @@ def test_scn_conventional_clearance_resolves(run_dir: Path, tmp_path: Path) -> N
     lines = parse_scn(export(conv, "scn").read_text())
     i = next(k for k, (_, cmd, _) in enumerate(lines) if cmd == "DELRTE")
     route = [a[1] for _, cmd, a in lines[i + 1 :] if cmd == "ADDWPT"]
-    assert route[:3] == ["MA20NM", "XILVI", "XILVIH1ABEAM"] and route[-1] == "WPRWY13"
+    named = [n for n in route if not SCHEDULE_FIX.fullmatch(n)]
+    assert named[:3] == ["MA20NM", "XILVI", "XILVIH1ABEAM"] and named[-1] == "WPRWY13"
 
 
 # --- tables ------------------------------------------------------------------------------
@@ -366,7 +377,8 @@ def test_failure_while_writing_leaves_no_file(
 
 
 BLUESKY_RUN = """
-import sys, time
+import json, math, sys
+import numpy as np
 import bluesky as bs
 from bluesky import stack
 bs.init(mode="sim", detached=True)
@@ -377,36 +389,71 @@ def capture(topic, data=None, *args, **kwargs):
         echoes.append(str(data.get("text") if isinstance(data, dict) else data))
     return send(topic, data, *args, **kwargs)
 bs.net.send = capture
-stack.stack("IC " + sys.argv[1])
+scn, lat0, lon0, end = sys.argv[1], float(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4])
+stack.stack("IC " + scn)
 stack.stack("OP")
-most, start = 0, time.time()
-while bs.sim.simt < 600 and time.time() - start < 120:
+most, last, passes = 0, {}, {}
+while bs.sim.simt < end:  # bounded by simulated time, whatever the machine's speed
     bs.sim.step()
     most = max(most, bs.traf.ntraf)
-print("AIRCRAFT", most)
-for line in echoes:
-    print("ECHO", line)
+    d = 6371000.0 * np.hypot(np.radians(bs.traf.lat - lat0),
+                             np.radians(bs.traf.lon - lon0) * math.cos(math.radians(lat0)))
+    for i, acid in enumerate(bs.traf.id):
+        before = last.get(acid)
+        closest = before and before[2] is not None and before[1] <= before[2]
+        if closest and before[1] < min(d[i], 400.0):
+            passes.setdefault(acid, []).append(before[0])
+        last[acid] = (bs.sim.simt, float(d[i]), before[1] if before else None)
+print("RESULT", json.dumps({"aircraft": most, "echoes": echoes, "mapt": passes}))
 """
 
 
-def test_the_scenario_loads_in_bluesky(run_dir: Path, tmp_path: Path) -> None:
+def arsim_mapt_passes(table: pd.DataFrame, mapt: tuple[float, float]) -> dict[str, list[float]]:
+    """Times (s) at which each aircraft of a run passes over the MAPt (closest records)."""
+    out = {}
+    for aircraft, g in table[table.aircraft >= 0].groupby("aircraft"):
+        d = np.array([distance_m(la, lo, mapt) for la, lo in zip(g.lat, g.lon, strict=True)])
+        t = g.t_s.to_numpy()
+        near = [i for i in range(1, len(d) - 1) if d[i] <= d[i - 1] and d[i] < d[i + 1]]
+        out[callsign(int(aircraft))] = [float(t[i]) for i in near if d[i] < 400.0]
+    return out
+
+
+def test_bluesky_flies_the_export_in_arsim_s_time(
+    run_dir: Path, table: pd.DataFrame, summary: dict, tmp_path: Path
+) -> None:
+    """BlueSky 1.1, flying the exported scenario with its own performance model, puts every
+    aircraft over the MAPt within 3 % of arsim's flight time, and the reinjected aircraft
+    back over it between its gap's leader and follower."""
     pytest.importorskip("bluesky", reason="bluesky-simulator is not installed")
     import subprocess
     import sys
 
+    run = load_run(run_dir)
     scn = tmp_path / "replay.scn"
-    scn.write_text(to_scn(load_run(run_dir)))
-    # BlueSky keeps global state: run it in its own process, bounded in time.
+    scn.write_text(to_scn(run))
+    mapt = run.procedure.mapt
+    end = max(summary["landed"].values()) + 30.0
+    # BlueSky keeps global state: run it in its own process (the timeout only guards a hang).
     done = subprocess.run(
-        [sys.executable, "-c", BLUESKY_RUN, str(scn)],
-        capture_output=True,
-        text=True,
-        timeout=300,
-        cwd=tmp_path,
-    )
+        [sys.executable, "-c", BLUESKY_RUN, str(scn), str(mapt.lat), str(mapt.lon), str(end)],
+        capture_output=True, text=True, timeout=900, cwd=tmp_path,
+    )  # fmt: skip
     assert done.returncode == 0, done.stderr[-2000:]
-    lines = done.stdout.splitlines()
-    aircraft = int(next(line for line in lines if line.startswith("AIRCRAFT")).split()[1])
-    echoes = [line[5:] for line in lines if line.startswith("ECHO ")]
-    assert aircraft >= 5  # the flow entered within the first 10 minutes
-    assert [e for e in echoes if not e.startswith("IC: Opened")] == []  # no complaint
+    result = json.loads(next(x for x in done.stdout.splitlines() if x.startswith("RESULT"))[7:])
+    assert [e for e in result["echoes"] if not e.startswith("IC: Opened")] == []  # no complaint
+    assert result["aircraft"] >= 5
+    ours = arsim_mapt_passes(table, (mapt.lat, mapt.lon))
+    theirs = result["mapt"]
+    entry = table[table.aircraft >= 0].groupby("aircraft").t_s.min()
+    a1 = callsign(summary["missed_aircraft"])
+    assert set(theirs) == set(ours) and len(ours[a1]) == len(theirs[a1]) == 2
+    for acid, times in ours.items():
+        t0 = float(entry[int(acid[3:])])
+        for t_ours, t_theirs in zip(times, theirs[acid], strict=True):
+            assert abs(t_theirs - t_ours) <= 0.03 * (t_ours - t0), acid
+    # MAPt to MAPt of the reinjected aircraft, and its slot in the flow
+    lost, back = theirs[a1]
+    assert back - lost == pytest.approx(summary["mapt_to_mapt_s"], rel=0.03)
+    gap = summary["reinjection"]["gap"]
+    assert theirs[callsign(gap["leader"])][0] < back < theirs[callsign(gap["follower"])][0]

@@ -15,7 +15,7 @@ lines starting with ``#`` are comments. What is written, in BlueSky's units:
   (LOJAS for the bundled procedure) to the threshold, alt in ft, spd in kt CAS;
   then ``LNAV acid ON`` and ``VNAV acid ON``;
 - at the missed-approach time, for the aborting aircraft, ``DELRTE acid`` and
-  ``ADDWPT`` of each clearance waypoint (ARS1, ARS2, ARS3, MAPt, threshold for ARS);
+  ``ADDWPT`` of each clearance waypoint (ARS1 ... the join, MAPt, threshold for ARS);
 - ``DEL acid`` at the time arsim landed it.
 
 Speeds: arsim's waypoint speeds and records are true airspeeds (no wind); BlueSky reads
@@ -27,22 +27,34 @@ as a runway of the destination, so names are upper-cased, stripped of other char
 (``XILVI.H1.ABEAM`` becomes ``XILVIH1ABEAM``) and prefixed ``WP`` when they start with
 ``RW`` (``RWY13`` becomes ``WPRWY13``).
 
-Limitations: BlueSky flies its own performance model (OpenAP or BADA), its own turn and
-descent logic and its own route following (fly-by turns, VNAV descent points), so
-positions and times drift from arsim's; the ARS ghost is not created (it is arsim's
-prediction, not an aircraft); the maneuver is given as the route arsim cleared, not as
-the ARS's timing to the gap, so the reinjected aircraft may arrive off its slot.
+Speeds as an FMS flies them: an arsim waypoint speed is the speed to fly *to* the
+waypoint (the change starts at the previous one), a BlueSky speed constraint the speed
+to be *at* it. So each route is written as arsim's reference flies it: every waypoint
+with the reference's speed and altitude there, and, where the reference turns,
+accelerates or decelerates, fixes every ``SPEED_FIX_SPACING_M`` along it (named
+``APV1``... on the approach, ``MAV1``... on the clearance) with the speed it has there:
+BlueSky then flies arsim's turns (a fly-by cut between fixes 1 km apart is a few metres)
+and its speed changes where arsim makes them. The reinjected
+aircraft gets ``RTA acid,join,time`` at its join, the time ARS predicted.
+
+Limitations: BlueSky flies its own performance model (OpenAP or BADA), its own turns
+(fly-by, its own radius) and its own VNAV descent, so positions and times drift from
+arsim's; the ARS ghost is not created (it is arsim's prediction, not an aircraft).
 """
 
 from __future__ import annotations
 
+import math
 import re
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from arsim.airspace import Waypoint
+from arsim.airspace.frame import LocalFrame
 from arsim.atmosphere import P0, RHO0, density, pressure
 from arsim.exports.run import GHOST_ID, SimulationRun
+from arsim.paths import ReferenceTrajectory
 from arsim.units import FT, KT
 
 
@@ -74,6 +86,56 @@ def timestamp(t_s: float) -> str:
     return f"{h:02d}:{m:02d}:{rem // 100:02d}.{rem % 100:02d}"
 
 
+SPEED_FIX_SPACING_M = 1000.0
+"""Spacing of the fixes that write arsim's turns and speed changes for BlueSky, m."""
+
+
+@dataclass(frozen=True)
+class RoutePoint:
+    """A point of a route as BlueSky is told it: name, position, altitude, speed (TAS)."""
+
+    waypoint: Waypoint
+    defined_here: bool
+    """A speed-schedule fix of this export (DEFWPT needed), not a procedure fix."""
+
+
+def speed_schedule(
+    reference: ReferenceTrajectory, frame: LocalFrame, prefix: str
+) -> list[RoutePoint]:
+    """The route of a reference with its speeds as constraints at the points (see above).
+
+    Each waypoint of the reference, at the reference's speed and altitude there, and
+    inside each turn and speed change fixes every ``SPEED_FIX_SPACING_M`` with theirs.
+    """
+    pieces = reference.pieces
+    ends = np.append(pieces.s0[1:], reference.length)
+    extra = [
+        np.linspace(s0, s1, max(2, math.ceil((s1 - s0) / SPEED_FIX_SPACING_M) + 1))[1:]
+        for s0, s1, a, k in zip(pieces.s0, ends, pieces.accel, pieces.curvature, strict=True)
+        if a != 0.0 or k != 0.0
+    ]
+    wp_s = reference.waypoint_distances
+    own = set(np.round(wp_s, 3))
+    points = sorted(
+        [(float(s), i) for i, s in enumerate(wp_s)]
+        + [(float(s), -1) for s in (np.concatenate(extra) if extra else [])
+           if round(float(s), 3) not in own]
+    )  # fmt: skip
+    out: list[RoutePoint] = []
+    n = 0
+    for dist, i in points:
+        st = reference.state_at_distance(dist)
+        speed, alt = float(st.ground_speed), float(st.alt)
+        if i >= 0:
+            out.append(RoutePoint(replace(reference.waypoints[i], speed=speed), False))
+            continue
+        n += 1
+        lat, lon = frame.to_geodetic(float(st.x), float(st.y))
+        w = Waypoint(f"{prefix}{n}", float(st.x), float(st.y), alt, speed, float(lat), float(lon))
+        out.append(RoutePoint(w, True))
+    return out
+
+
 def to_scn(run: SimulationRun) -> str:
     """The scenario text of one simulate run."""
     p = run.procedure
@@ -86,7 +148,11 @@ def to_scn(run: SimulationRun) -> str:
     for w, _kind in run.procedure_fixes():
         at(0.0, _defwpt(w))
     entry = p.entry.name
-    route = p.approach_from(entry)[1:]
+    approach = ReferenceTrajectory(p.approach_from(entry, include_mapt=True))
+    route = [pt for pt in speed_schedule(approach, p.frame, "APV") if pt.waypoint.name != entry]
+    for pt in route:
+        if pt.defined_here:
+            at(0.0, _defwpt(pt.waypoint))
     aircraft_type = str(run.summary.get("aircraft_type", "A320"))
     for aircraft in run.aircraft_ids():
         if aircraft == GHOST_ID:
@@ -100,8 +166,8 @@ def to_scn(run: SimulationRun) -> str:
             f"{first['heading_deg'] % 360:.1f},{first['alt_m'] / FT:.0f},"
             f"{cas_kt(float(first['tas_mps']), float(first['alt_m'])):.1f}",
         )
-        for w in route:
-            at(t0, _addwpt(acid, w))
+        for pt in route:
+            at(t0, _addwpt(acid, pt.waypoint))
         at(t0, f"LNAV {acid} ON")
         at(t0, f"VNAV {acid} ON")
         landed = run.summary.get("landed", {}).get(str(aircraft))
@@ -111,24 +177,49 @@ def to_scn(run: SimulationRun) -> str:
     clearance = run.clearance()
     if missed_at is not None and clearance and run.missed_aircraft is not None:
         acid = callsign(run.missed_aircraft)
+        t_miss = float(missed_at)
+        points = _clearance_route(run, clearance, t_miss)
         defined = {waypoint_name(w.name) for w, _ in run.procedure_fixes()}
-        for w in clearance:
-            if waypoint_name(w.name) not in defined:
-                defined.add(waypoint_name(w.name))
-                at(float(missed_at), _defwpt(w))
-        at(float(missed_at), f"DELRTE {acid}")
-        for w in clearance:
-            at(float(missed_at), _addwpt(acid, w))
-        at(float(missed_at), f"LNAV {acid} ON")
-        at(float(missed_at), f"VNAV {acid} ON")
+        for pt in points:
+            if waypoint_name(pt.waypoint.name) not in defined:
+                defined.add(waypoint_name(pt.waypoint.name))
+                at(t_miss, _defwpt(pt.waypoint))
+        at(t_miss, f"DELRTE {acid}")
+        for pt in points:
+            at(t_miss, _addwpt(acid, pt.waypoint))
+        at(t_miss, f"LNAV {acid} ON")
+        at(t_miss, f"VNAV {acid} ON")
+        rein = run.summary.get("reinjection") or {}
+        join = (rein.get("reinjection_point") or {}).get("name")
+        if join and rein.get("predicted_arrival_s") is not None:
+            arrival = timestamp(float(rein["predicted_arrival_s"]))
+            at(t_miss, f"RTA {acid},{waypoint_name(join)},{arrival}")
     header = [
         f"# arsim {p.name}: {run.missed_approach} missed approach of aircraft "
         f"{run.missed_aircraft}, spacing {run.summary.get('spacing_s')} s",
         "# CRE acid,type,lat,lon,hdg deg,alt ft,spd kt CAS; ADDWPT acid,wpt,alt ft,spd kt CAS",
+        "# Speeds are arsim's at each point (fixes APVn/MAVn write its speed changes).",
         "# BlueSky flies its own performance model: positions and times will differ.",
     ]
     body = [f"{timestamp(t)}>{cmd}" for t, _, cmd in sorted(events)]
     return "\n".join([*header, *body]) + "\n"
+
+
+def _clearance_route(
+    run: SimulationRun, clearance: list[Waypoint], t_miss: float
+) -> list[RoutePoint]:
+    """The clearance as arsim's reference flies it from where the aircraft aborted."""
+    track = run.track(int(run.missed_aircraft or 0))
+    row = track.iloc[int(np.argmin(np.abs(track["t_s"].to_numpy() - t_miss)))]
+    join = ((run.summary.get("reinjection") or {}).get("reinjection_point") or {}).get("name")
+    ref = ReferenceTrajectory(
+        clearance,
+        (float(row["x_m"]), float(row["y_m"]), math.radians(float(row["heading_deg"]))),
+        start_alt=float(row["alt_m"]),
+        start_speed=float(row["gs_mps"]),
+        arrive_at_speed=(join,) if join else (),
+    )
+    return speed_schedule(ref, run.procedure.frame, "MAV")
 
 
 def _defwpt(w: Waypoint) -> str:

@@ -8,6 +8,7 @@ study's tables and figures but no trajectories, and :func:`load_run` says so in 
 from __future__ import annotations
 
 import json
+import math
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -80,6 +81,7 @@ class SimulationRun:
                     float(w["speed_mps"]),
                     float(lat),
                     float(lon),
+                    math.radians(float(w["course_deg"])) if "course_deg" in w else math.nan,
                 )
             )
         return out
@@ -100,7 +102,9 @@ class SimulationRun:
             *self.ars_waypoints(),
         ]:
             lat, lon = self.procedure.frame.to_geodetic(w.x, w.y)
-            known[w.name] = Waypoint(w.name, w.x, w.y, w.z, w.speed, float(lat), float(lon))
+            known[w.name] = Waypoint(
+                w.name, w.x, w.y, w.z, w.speed, float(lat), float(lon), course=w.course
+            )
         missing = [n for n in names if n not in known]
         if missing:
             raise ArsimUserError(

@@ -327,7 +327,8 @@ class AircraftReinjectionSystem:
             "maneuver_name": plan.maneuver.name,
             "side": plan.maneuver.describe().get("side"),
             "waypoints": [
-                {"name": w.name, "x_m": w.x, "y_m": w.y, "alt_m": w.z, "speed_mps": w.speed}
+                {"name": w.name, "x_m": w.x, "y_m": w.y, "alt_m": w.z, "speed_mps": w.speed,
+                 "course_deg": math.degrees(w.course) % 360.0}
                 for w in plan.waypoints
             ],
             "reinjection_point": {

@@ -242,3 +242,30 @@ def test_flown_reinjections_keep_the_slot_and_separation(ts: float, k: int) -> N
     else:
         assert rein is None and s["fallback_code"] == WHY_NOT[(ts, k)]
         assert s["missed_approach_flown"] == "conventional" and s["mapt_to_mapt_s"] > 1800.0
+
+
+def test_a_new_maneuver_shape_is_one_class_and_a_registration() -> None:
+    """A shape registered from outside the package is searched like the bundled ones."""
+    from dataclasses import dataclass
+    from typing import ClassVar
+
+    from arsim.atc.ars import SHAPES, register
+    from arsim.atc.ars.base_leg import BaseLegJoin
+
+    @dataclass(frozen=True)
+    class WideBase(BaseLegJoin):
+        shape: ClassVar[str] = "wide-base"
+
+        @staticmethod
+        def min_offset(radius: float, settings: ArsSettings) -> float:
+            return 2.0 * radius + 2.0 * NM
+
+    register(WideBase)
+    try:
+        system = AircraftReinjectionSystem(ArsSettings(designated_leader=6), shapes=("wide-base",))
+        clearance = system.clearance(context(90.0, 4))
+        assert clearance.phase == "reinjection"
+        assert clearance.details["maneuver"]["shape"] == "wide-base"
+        assert clearance.details["maneuver"]["offset_m"] >= 2.0 * NM
+    finally:
+        SHAPES.pop("wide-base")

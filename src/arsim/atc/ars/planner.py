@@ -280,7 +280,11 @@ class AircraftReinjectionSystem:
                 f"reaches the farthest join {-far:.0f} s before the ghost",
             )  # fmt: skip
 
+        known = {s_near: near, s_far: far}  # brentq evaluates its bracket again
+
         def mismatch(s: float) -> float:
+            if s in known:
+                return known[s]
             wps = route(s)
             return math.nan if wps is None else late(s, wps)
 
@@ -328,7 +332,7 @@ class AircraftReinjectionSystem:
             "side": plan.maneuver.describe().get("side"),
             "waypoints": [
                 {"name": w.name, "x_m": w.x, "y_m": w.y, "alt_m": w.z, "speed_mps": w.speed,
-                 "course_deg": math.degrees(w.course) % 360.0}
+                 "course_deg": math.degrees(w.course) % 360.0, "fly": "over"}
                 for w in plan.waypoints
             ],
             "reinjection_point": {
@@ -337,6 +341,7 @@ class AircraftReinjectionSystem:
                 "distance_to_threshold_m": plan.distance_to_threshold_m,
             },
             "predicted_arrival_s": plan.predicted_arrival_s,
+            "required_time_of_arrival": {"fix": join.name, "t_s": plan.predicted_arrival_s},
             "ghost_arrival_s": plan.ghost_arrival_s,
             "predicted_fuel_kg": plan.predicted_fuel_kg,
             "predicted_min_horizontal_nm": plan.min_horizontal_nm,

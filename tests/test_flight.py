@@ -75,7 +75,8 @@ def test_climb_rate_is_bounded_by_bada_max_climb_thrust(a320: Bada3Performance) 
     fleet.step(1.0)
     v = fleet.gs[0]
     t_max = a320.max_climb_thrust(fleet.alt[0], v)
-    drag = a320.thrust(v, 0.0, 0.0, fleet.alt[0], 0.0, 68000.0)
+    # drag with the climb polar, as Algorithm 1 selects it when climbing (h_dot >= 1 m/s)
+    drag = a320.thrust(v, 0.0, 0.0, fleet.alt[0], 1.0, 68000.0) - 68000.0 * 9.80665 / v
     expected = (t_max - drag - 68000.0 * fleet.gs_rate[0]) * v / (68000.0 * 9.80665)
     assert 5.0 < fleet.alt_rate[0] == pytest.approx(expected, rel=0.02)
     assert fleet.thrust[0] == pytest.approx(t_max, rel=0.05)

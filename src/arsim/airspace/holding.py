@@ -89,27 +89,30 @@ class Holding:
         side = 1.0 if self.turn == "right" else -1.0
         return u, side * np.array([math.cos(c), -math.sin(c)])
 
-    def corners(self) -> dict[str, tuple[float, float]]:
-        """(x, y) of the fix F, abeam point A, outbound end O and inbound start I, m."""
+    def corners(self, extension_s: float = 0.0) -> dict[str, tuple[float, float]]:
+        """(x, y) of the fix F, abeam point A, outbound end O and inbound start I, m; legs
+        ``extension_s`` / 2 s longer each (a circuit stretched by that time)."""
         u, s = self._axes()
         f = np.array([self.fix.x, self.fix.y])
+        leg = self.leg_length + 0.5 * extension_s * self.speed
         a = f + 2.0 * self.radius * s
-        o = a - self.leg_length * u
-        i = f - self.leg_length * u
+        o = a - leg * u
+        i = f - leg * u
         return {k: (float(v[0]), float(v[1])) for k, v in zip("FAOI", (f, a, o, i), strict=True)}
 
-    def waypoints(self) -> list[Waypoint]:
+    def waypoints(self, extension_s: float = 0.0) -> list[Waypoint]:
         """The circuits as waypoints after the fix: (A, O, I, F) repeated ``turns`` times.
 
         The generated points are named ``FIX.H<k>.ABEAM``, ``.OUTBOUND`` and ``.INBOUND``
         (k = 1..turns); the last point of each circuit is the fix itself at the holding
-        altitude and speed.
+        altitude and speed. ``extension_s``: the last circuit's legs are lengthened so that
+        it lasts that much longer (ATC timing the exit from the holding).
         """
-        corners = self.corners()
         tags = (("A", "ABEAM"), ("O", "OUTBOUND"), ("I", "INBOUND"))
         fix = replace(self.fix, z=self.altitude, speed=self.speed)
         out: list[Waypoint] = []
         for k in range(1, self.turns + 1):
+            corners = self.corners(extension_s if k == self.turns else 0.0)
             for key, tag in tags:
                 x, y = corners[key]
                 lat, lon = self.frame.to_geodetic(x, y) if self.frame else (math.nan, math.nan)

@@ -24,7 +24,7 @@ from __future__ import annotations
 import importlib.resources
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from types import MappingProxyType
 
@@ -144,16 +144,20 @@ class Procedure:
             out.insert(len(out) - 1, self.mapt)
         return out
 
-    def conventional_missed_approach(self, *, include_mapt: bool = True) -> list[Waypoint]:
+    def conventional_missed_approach(
+        self, *, include_mapt: bool = True, extra_circuits: int = 0, extension_s: float = 0.0
+    ) -> list[Waypoint]:
         """The waypoints flown after the MAPt in the conventional missed approach.
 
         Climb-out end, holding fix, the holding circuits (see
         :meth:`Holding.waypoints`), the rejoin fix and the approach from it to the
         threshold; with ``include_mapt`` the MAPt is inserted before the threshold (the
         paper measures from MAPt to MAPt), which changes neither path nor speeds.
+        ``extra_circuits`` more circuits than the procedure's, the last one stretched by
+        ``extension_s`` (ATC holding the aircraft until its slot in the flow).
         """
         ma = self.missed_approach
-        holding = ma.holding
+        holding = replace(ma.holding, turns=ma.holding.turns + extra_circuits)
         fix = Waypoint(
             holding.fix.name,
             holding.fix.x,
@@ -166,7 +170,7 @@ class Procedure:
         return [
             ma.climb_out_end,
             fix,
-            *holding.waypoints(),
+            *holding.waypoints(extension_s),
             *self.approach_from(ma.rejoin.name, include_mapt=include_mapt),
         ]
 

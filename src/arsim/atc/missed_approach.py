@@ -73,6 +73,9 @@ class Clearance:
     trail: TrailRule | None = None
     """How the separation monitor places the aircraft in the sequence (None: as any
     arrival, with the climb-out and in-trail fields above)."""
+    go_around_to: float | None = None
+    """Altitude the go-around climbs to at maximum climb thrust before the clearance's
+    own profile (the missed approach altitude), m; None: the waypoints' profile."""
     phase: Literal["missed_approach", "reinjection"] = "missed_approach"
     """What the aircraft flies: a missed approach (back to the approach), or a
     reinjection into the flow (the engine records it in that phase)."""
@@ -80,6 +83,8 @@ class Clearance:
     """Reinjection: the waypoint where the aircraft joins the flow (its timing is kept)."""
     fallback: Infeasible | None = None
     """Why a reinjection was not possible, when this clearance replaces one."""
+    delays: dict[int, float] = field(default_factory=dict)
+    """Aircraft of the flow that give way, and by how long, s (absorbed before entry)."""
 
 
 class MissedApproachPolicy(Protocol):
@@ -91,11 +96,79 @@ class MissedApproachPolicy(Protocol):
 
 
 class ConventionalMissedApproach:
-    """The charted procedure: climb-out on runway track, XILVI, hold, TOLSU, approach again."""
+    """The charted procedure: climb-out on runway track, XILVI, hold, TOLSU, approach again.
+
+    After the holding ATC sequences the aircraft back into the flow at the rejoin fix
+    (:mod:`arsim.atc.resequence`): ``gap`` (the first slot it can reach, holding longer)
+    or ``priority`` (ahead of the flow, which gives way).
+    """
 
     name = "conventional"
 
+    def __init__(self, resequence: str = "gap"):
+        self.resequence = resequence
+
     def clearance(self, ctx: MissedApproachContext) -> Clearance:
         """The whole conventional missed approach from the MAPt back to the threshold."""
-        waypoints = ctx.procedure.conventional_missed_approach(include_mapt=True)
-        return Clearance(self.name, tuple(waypoints), climb_out_to=waypoints[0].name)
+        from arsim.atc import resequence as seq
+
+        proc = ctx.procedure
+        altitude = proc.missed_approach.climb_out_end.z
+        # Slots are timed at the MAPt: the aircraft rejoins at the IAF at its own speed,
+        # and all share the approach's speeds only once on it.
+        rejoin = proc.mapt.name
+
+        def route(extra: int = 0, extension: float = 0.0) -> tuple[tuple[Waypoint, ...], float]:
+            wps = tuple(proc.conventional_missed_approach(
+                include_mapt=True, extra_circuits=extra, extension_s=extension))  # fmt: skip
+            ref = ReferenceTrajectory(
+                wps, ctx.pose, start_alt=ctx.alt, start_speed=ctx.speed, t0=ctx.t
+            )
+            return wps, ref.eta(rejoin)
+
+        waypoints, earliest = route()
+        times = seq.flow_times(ctx, rejoin)
+        details: dict[str, Any] = {"resequence": self.resequence, "earliest_at_mapt_s": earliest}
+        delays: dict[int, float] = {}
+        extra, extension = 0, 0.0
+        if self.resequence == "priority":
+            delays = seq.priority_delays(times, earliest, ctx.spacing_s)
+            slot = earliest
+        else:
+            slot = seq.first_slot(times, earliest, ctx.spacing_s)
+            if slot - earliest > 0.5:
+                base = max(proc.missed_approach.holding.turns, 1)
+                circuit = route(1)[1] - earliest if base else 0.0
+                extra, extension = seq.holding_plan(earliest, slot, circuit)
+                if proc.missed_approach.holding.turns == 0 and extra == 0:
+                    extra = 1  # a circuit to stretch
+                waypoints, arrival = route(extra, extension)
+                # The reference's circuit is not exactly the racetrack's: time the exit.
+                extension = _exit_extension(route, extra, extension, slot, arrival)
+                waypoints, _ = route(extra, extension)
+        details.update(
+            slot_at_mapt_s=slot, extra_holding_circuits=extra, holding_extension_s=extension,
+            delays={str(j): d for j, d in delays.items()},
+        )  # fmt: skip
+        return Clearance(
+            self.name, waypoints, details, climb_out_to=waypoints[0].name,
+            go_around_to=altitude, delays=delays,
+        )  # fmt: skip
+
+
+def _exit_extension(
+    route: Any, extra: int, extension: float, slot: float, arrival: float
+) -> float:
+    """The stretch (s) of the last circuit that brings the aircraft to the fix at ``slot``."""
+    from scipy.optimize import brentq
+
+    if abs(arrival - slot) < 0.05:
+        return extension
+
+    def late(x: float) -> float:
+        return float(route(extra, x)[1] - slot)
+
+    lo, hi = 0.0, max(2.0 * extension, 60.0)
+    while late(hi) < 0.0:
+        hi *= 2.0
+    return float(brentq(late, lo, hi, xtol=0.01)) if late(lo) < 0.0 else 0.0

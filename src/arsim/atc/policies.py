@@ -16,13 +16,16 @@ PolicyFactory = Callable[..., MissedApproachPolicy]
 
 
 def _ars(*, t1_s: float = 240.0, gap: str = "designated", designated_leader: int | None = None,
+         go_around: str = "performance", resequence: str = "gap",
          **_: Any) -> MissedApproachPolicy:  # fmt: skip
-    settings = ArsSettings(t1_s=t1_s, gap=gap, designated_leader=designated_leader)  # type: ignore[arg-type]
-    return AircraftReinjectionSystem(settings)
+    settings = ArsSettings(
+        t1_s=t1_s, gap=gap, designated_leader=designated_leader, go_around=go_around,  # type: ignore[arg-type]
+    )  # fmt: skip
+    return AircraftReinjectionSystem(settings, fallback=ConventionalMissedApproach(resequence))
 
 
 POLICIES: dict[str, PolicyFactory] = {
-    "conventional": lambda **_: ConventionalMissedApproach(),
+    "conventional": lambda resequence="gap", **_: ConventionalMissedApproach(resequence),
     "ars": _ars,
 }
 """Every missed-approach policy by the name scenarios and the CLI use."""

@@ -26,6 +26,25 @@ BadaDir = Annotated[
     typer.Option(help="Directory of your BADA 3 files (default: pyBADA's demo data)."),
 ]
 
+GoAround = Annotated[
+    str,
+    typer.Option(
+        help="performance: the go-around climbs at maximum climb thrust to the missed "
+        "approach altitude; linear: altitude linear between waypoints (arsim before)."
+    ),
+]
+GO_AROUNDS = ("performance", "linear")
+
+
+def check_go_around(value: str) -> None:
+    """A go-around name, or one line naming the flag."""
+    from arsim.errors import ArsimUserError
+
+    if value not in GO_AROUNDS:
+        raise ArsimUserError(
+            f"must be {' or '.join(GO_AROUNDS)}, got {value!r}", field="--go-around"
+        )
+
 
 def progress_bar(label: str, unit: str, console: Console, *, eta: bool = False) -> Progress:
     """The commands' progress bar on ``console``: label, bar, done/total unit, elapsed, ETA.

@@ -6,6 +6,7 @@ import math
 import os
 import time
 from collections.abc import Callable
+from dataclasses import replace
 from pathlib import Path
 from typing import Annotated
 
@@ -56,14 +57,17 @@ def paper(
     jobs: Annotated[
         int, typer.Option(help="Processes to run cases on (default: 0, all cores).")
     ] = 0,
+    go_around: options.GoAround = "performance",
 ) -> None:
     """Conventional against ARS at Málaga RWY 13 for every Ts and k: table, figures, report."""
-    from arsim.experiments.paper import EXAMPLE, PaperStudy, run_study
+    from arsim.experiments.continuing import ContinuingFlow, run_continuing
+    from arsim.experiments.paper import EXAMPLE, Example, PaperStudy, run_study
     from arsim.experiments.report import claims, report
     from arsim.plots import paper as figures
     from arsim.plots.maneuver import maneuver_figure
 
     ts = _spacings(spacings)
+    options.check_go_around(go_around)
     if max_aircraft_to_gap < 1:
         raise ArsimUserError(
             f"must be 1 or more, got {max_aircraft_to_gap}", field="--max-aircraft-to-gap"
@@ -87,6 +91,7 @@ def paper(
             aircraft=aircraft,
             performance=model,
             bada_dir=bada_dir if model == "bada3" else None,
+            go_around=go_around,
         )
         with options.progress_bar(f"arsim paper ({model})", "runs", err) as bar:
             task = bar.add_task("runs", total=len(ts) * (max_aircraft_to_gap + 1))
@@ -96,14 +101,24 @@ def paper(
                 progress=_updater(bar, task),
             )
         results[model] = (study, table.assign(performance=model), example)
-    wall = time.perf_counter() - start
     study, table, example = results[models[0]]
+    flip = "linear" if go_around == "performance" else "performance"
+    flipped = replace(study, go_around=flip)
+    other_example = Example(*(flipped.simulate(*EXAMPLE, m) for m in ("conventional", "ars")))
+    continuing = run_continuing(
+        ContinuingFlow(
+            spacings=ts, aircraft=aircraft, performance=models[0],
+            bada_dir=bada_dir if models[0] == "bada3" else None, go_around=go_around,
+        )
+    )  # fmt: skip
+    wall = time.perf_counter() - start
     others = {m: results[m][1] for m in models[1:]}
 
     out.mkdir(parents=True, exist_ok=True)
     everything = pd.concat([results[m][1] for m in models], ignore_index=True)
     atomic_write(out / "savings.csv", lambda fh: everything.to_csv(fh, index=False))
-    written = [out / "savings.csv"]
+    atomic_write(out / "continuing_flow.csv", lambda fh: continuing.to_csv(fh, index=False))
+    written = [out / "savings.csv", out / "continuing_flow.csv"]
     figs = {
         "instant_comparison": figures.instant_comparison(example.conventional, example.ars),
         "time_savings": figures.savings(table, "time_saving", "Time savings"),
@@ -111,6 +126,7 @@ def paper(
         "approach_3d": figures.approach_3d(example.conventional),
         "conventional_top": maneuver_figure(example.conventional),
         "ars_top": maneuver_figure(example.ars),
+        "continuing_flow": figures.continuing_flow(continuing),
     }
     for model, other in others.items():
         figs[f"time_savings_{model}"] = figures.savings(other, "time_saving", "Time savings")
@@ -121,7 +137,7 @@ def paper(
         run_dir = out / f"example-{name}"
         write_outputs(run, run_dir)
         written += [run_dir / "trajectories.parquet", run_dir / "summary.json"]
-    text = report(study, table, example, wall, others)
+    text = report(study, table, example, wall, others, (flip, other_example), continuing)
     atomic_write_bytes(out / "report.md", text.encode())
     written.append(out / "report.md")
 

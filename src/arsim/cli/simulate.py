@@ -52,6 +52,28 @@ def simulate(
             "'any' every gap of the flow and the room behind its last aircraft."
         ),
     ] = "designated",
+    go_around: options.GoAround = "performance",
+    flow_aircraft: Annotated[
+        int | None,
+        typer.Option(
+            help="A continuing flow of N aircraft in all (default: the paper's, "
+            "which ends 3 aircraft after the gap)."
+        ),
+    ] = None,
+    gap_every: Annotated[
+        int | None,
+        typer.Option(
+            help="A 2 Ts gap after every M aircraft (the paper's generator); ARS then "
+            "takes the first usable gap."
+        ),
+    ] = None,
+    resequence: Annotated[
+        str,
+        typer.Option(
+            help="Conventional: back into the flow at the IAF into the first gap it "
+            "can reach (gap: more holding) or ahead of it (priority: the flow gives way)."
+        ),
+    ] = "gap",
     plot: Annotated[bool, typer.Option(help="Also draw DIR/maneuver.png (top view).")] = False,
 ) -> None:
     """Fly the arrival flow with one missed approach; write the 1 Hz records and a summary."""
@@ -75,6 +97,10 @@ def simulate(
         constant_mass=not variable_mass,
         t1_s=t1_s,
         gap=gap,  # type: ignore[arg-type]
+        go_around=go_around,  # type: ignore[arg-type]
+        flow_aircraft=flow_aircraft,
+        gap_every=gap_every,
+        resequence=resequence,  # type: ignore[arg-type]
     )
     sim = Simulation(scenario)
     err = Console(stderr=True)
@@ -102,7 +128,7 @@ def simulate(
             g = rein["gap"]
             join_nm = rein["reinjection_point"]["distance_to_threshold_m"] / NM
             con.print(
-                f"ARS ({gap} gap): gap behind aircraft {g['leader']} "
+                f"ARS ({scenario.gap_choice} gap): gap behind aircraft {g['leader']} "
                 f"({rein['aircraft_between']} aircraft between); {rein['maneuver_name']}; "
                 f"joined {join_nm:.1f} NM from the threshold; timing error "
                 f"{rein['timing_error_s']:.1f} s; {rein['alternatives']} other maneuver(s) "
@@ -116,6 +142,14 @@ def simulate(
             f": MAPt to MAPt {summary['mapt_to_mapt_s']:.0f} s "
             f"({summary['mapt_to_mapt_s'] / 60:.1f} min), "
             f"{summary['mapt_to_mapt_fuel_kg']:.0f} kg fuel, {summary['co2_kg']:.0f} kg CO2"
+        )
+    if summary.get("missed_approach_flown") == "conventional" and summary["mapt_to_mapt_s"]:
+        circuits = summary.get("extra_holding_circuits") or 0
+        con.print(
+            f"back into the flow ({summary.get('resequence')}): {circuits} extra holding "
+            f"circuit(s) and {summary.get('holding_extension_s') or 0:.0f} s; the flow gave "
+            f"way {summary['delay_to_others_s']:.0f} s in all, "
+            f"{summary['extra_fuel_others_kg']:.0f} kg of its fuel"
         )
     sep = summary["separation"]
     con.print(

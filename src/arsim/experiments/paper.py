@@ -46,6 +46,8 @@ class PaperStudy:
     procedure: str = "lemg-rwy13"
     dt_s: float = 1.0
     t1_s: float = 240.0
+    go_around: str = "performance"
+    """``performance`` (the go-around climbs at maximum climb thrust) or ``linear``."""
     ars: ArsSettings = field(default_factory=ArsSettings)
 
     def cases(self) -> list[tuple[float, int]]:
@@ -57,6 +59,7 @@ class PaperStudy:
             procedure=self.procedure, spacing_s=spacing_s, aircraft_to_gap=k,
             missed_approach=missed_approach, aircraft=self.aircraft,  # type: ignore[arg-type]
             performance=self.performance, bada_dir=self.bada_dir, dt_s=self.dt_s, t1_s=self.t1_s,
+            go_around=self.go_around,  # type: ignore[arg-type]
         )  # fmt: skip
 
     def simulation(
@@ -75,7 +78,13 @@ class PaperStudy:
         policy = None
         if missed_approach == "ars":
             policy = AircraftReinjectionSystem(
-                replace(self.ars, t1_s=self.t1_s, gap="designated", designated_leader=sc.gap_leader)
+                replace(
+                    self.ars,
+                    t1_s=self.t1_s,
+                    gap="designated",
+                    designated_leader=sc.gap_leader,
+                    go_around=self.go_around,  # type: ignore[arg-type]
+                )
             )
         return Simulation(
             sc,

@@ -9,6 +9,8 @@ import pandas as pd
 
 from arsim.atc.ars import SHAPES, ArsSettings
 from arsim.atc.decision import CODES
+from arsim.experiments import continuing as continuing_flow
+from arsim.experiments import go_around
 from arsim.experiments.paper import EXAMPLE, Example, PaperStudy
 from arsim.units import FT, KT, NM
 
@@ -154,8 +156,11 @@ def report(
     example: Example,
     wall_s: float,
     others: dict[str, pd.DataFrame] | None = None,
+    go_around_other: tuple[str, Example] | None = None,
+    continuing: pd.DataFrame | None = None,
 ) -> str:
-    """The whole report.md; ``others``: the same study with other performance models."""
+    """The whole report.md; ``others``: the same study with other performance models;
+    ``go_around_other``: the worked example flown with the other go-around profile."""
     perf = example.ars.performance
     c = perf.coefficients
     ars = study.ars
@@ -172,7 +177,8 @@ def report(
         f"- Procedure: {example.ars.procedure.name} (LOJAS y corrected to 57950.47 m).",
         f"- Spacings Ts: {', '.join(f'{t:g}' for t in study.spacings)} s; aircraft to the gap "
         f"k: 1 to {study.max_aircraft_to_gap}; T1 = {study.t1_s:g} s; step {study.dt_s:g} s; "
-        f"mass {c.reference_mass:.0f} kg, constant (as the paper).",
+        f"mass {c.reference_mass:.0f} kg, constant (as the paper); go-around "
+        f"`{study.go_around}`.",
         _circuit(ars),
         f"- Wall time of this run: {wall_s:.0f} s.",
         "",
@@ -214,6 +220,15 @@ def report(
             if others
             else []
         ),
+        *go_around.section(
+            example.conventional,
+            example.ars,
+            study.go_around,
+            None
+            if go_around_other is None
+            else (go_around_other[0], go_around_other[1].conventional, go_around_other[1].ars),
+        ),
+        *([] if continuing is None else continuing_flow.markdown(continuing)),
         "## Savings",
         "",
         markdown_table(table),

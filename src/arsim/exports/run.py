@@ -94,6 +94,9 @@ class SimulationRun:
         approach (climb-out end, holding circuit).
         """
         names = self.summary.get("clearance") or []
+        listed = self.summary.get("clearance_waypoints")
+        if listed and [w.get("name") for w in listed] == list(names):
+            return [self._waypoint(w) for w in listed]
         known: dict[str, Waypoint] = {}
         for w in [
             *self.procedure.waypoints.values(),
@@ -114,6 +117,17 @@ class SimulationRun:
                 field="clearance",
             )
         return [known[n] for n in names]
+
+    def _waypoint(self, w: dict[str, Any]) -> Waypoint:
+        """A waypoint of summary.json (x_m, y_m, alt_m, speed_mps), lat/lon filled."""
+        x, y = float(w["x_m"]), float(w["y_m"])
+        lat, lon = self.procedure.frame.to_geodetic(x, y)
+        ars = {a.name: a for a in self.ars_waypoints()}
+        course = ars[w["name"]].course if w["name"] in ars else math.nan
+        return Waypoint(
+            str(w["name"]), x, y, float(w["alt_m"]), float(w["speed_mps"]), float(lat),
+            float(lon), course=course,
+        )  # fmt: skip
 
     def procedure_fixes(self) -> list[tuple[Waypoint, str]]:
         """The procedure's named fixes and its MAPt, each with its kind.

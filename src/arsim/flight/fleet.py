@@ -35,6 +35,7 @@ from arsim.flight.guidance import (
 )
 from arsim.flight.routes import RouteTable
 from arsim.performance import PerformanceModel
+from arsim.performance.climb import max_climb_rate
 from arsim.units import FPM, G0
 
 FloatArray = npt.NDArray[np.float64]
@@ -180,9 +181,8 @@ class Fleet:
         perf = self.performance
         dtemp = self.dtemp[idx]
         rho = atmosphere.density(alt, dtemp)
-        level_drag = perf.thrust(v, 0.0, 0.0, alt, 0.0, mass, bank, dtemp, density=rho)
-        t_max = perf.max_climb_thrust(alt, v, dtemp)
-        vs_max = _clip((t_max - level_drag - mass * gs_rate) * v / (mass * G0), 0.0, lim.max_vs)
+        climb = max_climb_rate(perf, v, gs_rate, alt, mass, bank, dtemp, density=rho)
+        vs_max = _clip(climb, 0.0, lim.max_vs)
         vs = _clip(vs, lim.min_vs, vs_max)
         hold = (slope == 0.0) & (np.abs(error) < gains.altitude_capture_m)
         vs = np.where(hold, 0.0, vs)

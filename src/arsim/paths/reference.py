@@ -30,7 +30,7 @@ from __future__ import annotations
 import copy
 import math
 from collections.abc import Collection, Sequence
-from typing import TYPE_CHECKING, NamedTuple
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
 import numpy.typing as npt
@@ -195,6 +195,32 @@ def schedule_duration(
     return total
 
 
+def _with_vertical(
+    rows: list[tuple[float, float, float]],
+    vertical: tuple[ArrayLike, ArrayLike],
+    leg_s0: FloatArray,
+    z: Sequence[float],
+    length: float,
+) -> list[tuple[float, float, float]]:
+    """Altitude rows (start s, z, slope) with ``vertical`` in place of the first stretch."""
+    vs, vz = np.asarray(vertical[0], dtype=float), np.asarray(vertical[1], dtype=float)
+    if vs.size < 2 or vs[0] != 0.0 or np.any(np.diff(vs) <= 0.0):
+        raise InputRangeError("needs increasing distances from 0", field="vertical")
+    end = min(float(vs[-1]), length)
+    slopes = np.diff(vz) / np.diff(vs)
+    out = [
+        (float(vs[i]), float(vz[i]), float(slopes[i])) for i in range(vs.size - 1) if vs[i] < end
+    ]
+    z_end = float(np.interp(end, vs, vz))
+    leg = int(np.searchsorted(leg_s0, end, side="right")) - 1
+    if end < length and leg < len(leg_s0) - 1:
+        leg_end = float(leg_s0[leg + 1])
+        if leg_end > end:
+            out.append((end, z_end, (z[leg + 1] - z_end) / (leg_end - end)))
+        out += [r for r in rows if r[0] >= leg_end]
+    return out
+
+
 def _geometry(legs: Sequence[DubinsPath], leg_s0: FloatArray) -> SegmentTable:
     """The positive-length segments of all legs end to end, as one table from distance 0."""
     parts = []
@@ -217,7 +243,10 @@ class ReferenceTrajectory:
     ``max_accel`` (m/s^2) bounds speed changes. ``transit_only`` is passed to
     :func:`~arsim.paths.dubins.path_to_point`. The legs to the waypoints named in
     ``arrive_at_speed`` keep their entry speed and reach the waypoint's speed on arrival
-    (a speed to be at, not to fly at: an ARS reinjection point). A waypoint name that
+    (a speed to be at, not to fly at: an ARS reinjection point). ``vertical`` = (s, z),
+    distances (m, increasing from 0) and altitudes (m), replaces the altitude from the
+    start to its last point (a climb flown by performance, linear between its points);
+    from there the altitude runs linearly to the next waypoint's. A waypoint name that
     occurs twice is
     looked up at its first occurrence; a waypoint at the previous point's horizontal
     position but at another altitude is an error (no distance to climb or descend on).
@@ -235,6 +264,7 @@ class ReferenceTrajectory:
         max_accel: float = DEFAULT_MAX_ACCEL,
         transit_only: bool = False,
         arrive_at_speed: Collection[str] = (),
+        vertical: tuple[ArrayLike, ArrayLike] | None = None,
     ):
         wps = tuple(waypoints)
         if len(wps) < (2 if start is None else 1):
@@ -256,6 +286,12 @@ class ReferenceTrajectory:
         if not v_start > 0.0:
             raise InputRangeError("must be positive", field="start_speed")
 
+        self._args: dict[str, Any] = {
+            "waypoints": wps, "start": start, "start_alt": start_alt,
+            "start_speed": start_speed, "t0": t0, "bank": bank, "max_accel": max_accel,
+            "transit_only": transit_only, "arrive_at_speed": tuple(arrive_at_speed),
+        }  # fmt: skip
+        self.vertical = vertical
         self.waypoints = wps
         self.start: Pose = pose
         self.bank = float(bank)
@@ -283,6 +319,8 @@ class ReferenceTrajectory:
             for i in range(len(legs))
             if lengths[i] > 0.0
         ] or [(0.0, z[-1], 0.0)]
+        if vertical is not None:
+            alt_rows = _with_vertical(alt_rows, vertical, leg_s0, z, self.length)
         a_s0, a_z0, a_slope = (np.array(col, dtype=float) for col in zip(*alt_rows, strict=True))
 
         # Speed table: constant-acceleration pieces and the time at each piece start.
@@ -333,6 +371,12 @@ class ReferenceTrajectory:
     def t_end(self) -> float:
         """End time, s: arrival at the last waypoint."""
         return self._t0 + self.duration
+
+    def with_vertical(
+        self, vertical: tuple[ArrayLike, ArrayLike] | None
+    ) -> ReferenceTrajectory:
+        """The same horizontal path and speeds with the altitude ``vertical`` at its start."""
+        return ReferenceTrajectory(**{**self._args, "t0": self._t0}, vertical=vertical)
 
     def shifted(self, dt: float) -> ReferenceTrajectory:
         """The same trajectory flown dt seconds later (shares the arrays, no recomputation)."""

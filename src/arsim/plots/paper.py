@@ -150,3 +150,24 @@ def approach_3d(result: SimulationResult) -> Any:
     ax.legend(loc="upper left")
     ax.set_title(f"{p.name}: approach to RWY {rwy.name}")
     return fig
+
+
+def continuing_flow(table: pd.DataFrame) -> Any:
+    """Fuel of the missed approach in a continuing flow: conventional into a gap, ahead of
+    the flow (its own and the flow's extra fuel), and ARS, at each spacing."""
+    fig = new_figure(figsize=(7.5, 4.2))
+    ax = fig.add_subplot()
+    x = np.arange(len(table))
+    w = 0.27
+    ax.bar(x - w, table.gap_fuel_kg, w, label="conventional, into the first gap")
+    ax.bar(x, table.priority_fuel_kg, w, label="conventional, ahead of the flow")
+    ax.bar(x, table.priority_extra_fuel_others_kg, w, bottom=table.priority_fuel_kg,
+           label="  + the flow's extra fuel", hatch="//", alpha=0.6)  # fmt: skip
+    ax.bar(x + w, table.ars_fuel_kg, w, label="ARS")
+    ax.set_xticks(x, [f"{ts:g} s" for ts in table.spacing_s])
+    ax.set_xlabel("spacing Ts")
+    ax.set_ylabel("fuel, MAPt to MAPt (kg)")
+    ax.set_title("The missed approach in a flow that goes on")
+    ax.legend(fontsize=8, loc="upper left")
+    ax.grid(axis="y", alpha=0.3)
+    return fig

@@ -54,7 +54,8 @@ class Batch:
         self.arrays = EngineArrays(self.fleet.n)
         for sim, base in zip(simulations, self.base, strict=True):
             sim.bind(self.fleet, self.routes, int(base), self.arrays)
-        self.entry = np.concatenate([sim.flow.entry_times for sim in simulations])
+        self.arrays.entry[:] = np.concatenate([sim.flow.entry_times for sim in simulations])
+        self.entry = self.arrays.entry
 
     def run(
         self,
@@ -74,17 +75,22 @@ class Batch:
         records = RecordBuffer()
         done = np.zeros(len(sims), dtype=bool)
         t_limit = np.array([sim.t_limit for sim in sims])
-        order = np.argsort(self.entry, kind="stable")
-        entry_sorted = self.entry[order]
-        next_entry, step = 0, 0
+        spawned = a.spawned
+        next_due, step = float(self.entry.min()), 0
         while True:
             t = step * dt
-            while next_entry < order.size and entry_sorted[next_entry] <= t + 1e-9:
-                g = int(order[next_entry])
-                k = int(self.owner[g])
-                next_entry += 1
-                if not done[k]:
-                    sims[k].spawn(g - int(self.base[k]), t)
+            if a.entries_changed:  # a scenario postponed some of its aircraft
+                a.entries_changed = False
+                waiting = self.entry[~spawned]
+                next_due = float(waiting.min()) if waiting.size else np.inf
+            if t + 1e-9 >= next_due:
+                for g in np.flatnonzero(~spawned & (self.entry <= t + 1e-9)):
+                    spawned[g] = True
+                    k = int(self.owner[g])
+                    if not done[k]:
+                        sims[k].spawn(int(g) - int(self.base[k]), t)
+                waiting = self.entry[~spawned]
+                next_due = float(waiting.min()) if waiting.size else np.inf
             s_before, fuel_before = f.progress(), f.fuel.copy()
             f.step(dt)
             step += 1

@@ -27,6 +27,7 @@ from arsim.atc.policies import make_policy
 from arsim.errors import ArsimUserError
 from arsim.flight import Fleet, FlightLimits, RouteTable
 from arsim.paths import ReferenceTrajectory
+from arsim.paths.go_around import with_go_around
 from arsim.performance import PerformanceModel, load_performance
 from arsim.sim.records import RecordBuffer
 from arsim.sim.scenario import Scenario
@@ -71,6 +72,10 @@ class SimulationResult:
     landed: dict[int, float] = field(default_factory=dict)
     reinjected_at: float | None = None
     """ARS: time the aborting aircraft flew over the reinjection point, s."""
+    delays: dict[int, float] = field(default_factory=dict)
+    """Aircraft that gave way to the aborting one, and their delay at entry, s."""
+    delay_fuel_kg: float = 0.0
+    """Fuel those delays cost, kg (level flight at the entry fix)."""
     error: str | None = None
     """Why the run failed (a batch run with ``strict=False`` goes on without it)."""
 
@@ -106,8 +111,10 @@ class Simulation:
         self.policy = policy or make_policy(
             "conventional" if sc.missed_approach == "none" else sc.missed_approach,
             t1_s=sc.t1_s,
-            gap=sc.gap,
+            gap=sc.gap_choice,
             designated_leader=sc.gap_leader,
+            resequence=sc.resequence,
+            go_around=sc.go_around,
         )
         self.limits = limits or FlightLimits()
         self.until = until
@@ -116,6 +123,7 @@ class Simulation:
             sc.n_aircraft,
             sc.spacing_s,
             gap_after=sc.gap_leader,
+            gap_every=sc.gap_every,
             jitter_s=sc.spacing_jitter_s,
             seed=sc.seed,
         )
@@ -148,6 +156,9 @@ class Simulation:
         self.final_start = arrays.final_start[view]
         self.climb_end = arrays.climb_end[view]
         self.climb_d0 = arrays.climb_d0[view]
+        self.entry = arrays.entry[view]
+        self.spawned_flags = arrays.spawned[view]
+        self.arrays = arrays
         self.trail_rules = arrays.trail_rules
         """Aircraft (engine index) whose place in the sequence their clearance defines."""
         self.approach_route = routes.add(self.approach)
@@ -267,9 +278,17 @@ class Simulation:
         )
         clearance = self.policy.clearance(ctx)
         self.result.clearance = clearance
-        reference = clearance.reference or ReferenceTrajectory(
-            clearance.waypoints, pose, start_alt=float(f.alt[g]), start_speed=float(f.gs[g]), t0=t
-        )
+        reference = clearance.reference
+        if reference is None:
+            reference = ReferenceTrajectory(
+                clearance.waypoints, pose, start_alt=float(f.alt[g]), start_speed=float(f.gs[g]),
+                t0=t,
+            )  # fmt: skip
+            if self.scenario.go_around == "performance" and clearance.go_around_to is not None:
+                reference = with_go_around(
+                    reference, self.performance, float(f.mass[g]), float(f.dtemp[g]),
+                    clearance.go_around_to,
+                )  # fmt: skip
         self.references[i] = reference
         remaining = float(self.routes.s_end[f.last_piece[g]] - f.progress()[g])
         route = self.routes.add(reference)
@@ -279,7 +298,31 @@ class Simulation:
             self.climb_d0[i] = remaining
         if clearance.trail is not None:
             self.trail_rules[g] = clearance.trail
+        if clearance.delays:
+            self._give_way(clearance.delays)
         self.phase[i] = REINJECTION if clearance.phase == "reinjection" else MISSED_APPROACH
+
+
+    def _give_way(self, delays: dict[int, float]) -> None:
+        """The aircraft in ``delays`` enter that much later (on the step grid), their delay
+        absorbed before the entry fix at the fuel flow of level flight there."""
+        dt, result, entry = self.scenario.dt_s, self.result, self.procedure.entry
+        perf, c = self.performance, self.performance.coefficients
+        level = perf.thrust(entry.speed, 0.0, 0.0, entry.z, 0.0, self.mass, 0.0,
+                            self.scenario.delta_temp_k)  # fmt: skip
+        flow = float(perf.fuel_flow(entry.speed, entry.z, 0.0, level))
+        for j, delay in sorted(delays.items()):
+            if self.spawned_flags[j]:
+                raise SimulationError(
+                    f"aircraft {j} must give way but has already entered ({c.aircraft})"
+                )
+            shift = math.ceil(delay / dt - 1e-9) * dt
+            self.entry[j] += shift
+            ref = self.references[j]
+            self.references[j] = None if ref is None else ref.shifted(shift)
+            result.delays[j] = shift
+            result.delay_fuel_kg += shift * flow
+        self.arrays.entries_changed = True
 
 
 @dataclass
@@ -302,3 +345,7 @@ class EngineArrays:
         """Distance to threshold where that climb-out began (runs on negative), m."""
         self.trail_rules: dict[int, TrailRule] = {}
         """Aircraft whose place in the sequence their clearance defines (ARS)."""
+        self.entry = np.zeros(self.n)
+        """Entry time of each aircraft, s (a scenario may postpone its aircraft's)."""
+        self.spawned = np.zeros(self.n, dtype=bool)
+        self.entries_changed = False

@@ -11,6 +11,11 @@ from arsim.errors import InputRangeError
 
 MissedApproachName = Literal["conventional", "ars", "none"]
 GapName = Literal["designated", "any"]
+GoAroundName = Literal["performance", "linear"]
+ResequenceName = Literal["gap", "priority"]
+
+MAX_FLOW_AIRCRAFT = 2000
+"""Most aircraft in one scenario's flow (a bound checked before any work starts)."""
 
 
 @dataclass(frozen=True)
@@ -45,10 +50,24 @@ class Scenario:
     gap: GapName = "designated"
     """ARS: ``designated`` offers only the gap k aircraft behind (the paper's study);
     ``any`` every gap of the flow and the room behind its last aircraft."""
+    go_around: GoAroundName = "performance"
+    """``performance``: the go-around climbs at maximum climb thrust to the missed approach
+    altitude (ARS: to its circuit's), as the reference ATC predicts with; ``linear``: the
+    reference's altitude is linear between the clearance's waypoints (arsim before)."""
     spacing_jitter_s: float = 0.0
     """Each aircraft enters an extra U(0, J) s after its predecessor (0: the paper's flow)."""
     seed: int = 0
     """Seed of the jitter's draws: the same scenario always has the same flow."""
+    flow_aircraft: int | None = None
+    """A continuing flow of this many aircraft in all (None: the paper's, which ends
+    ``after_gap`` aircraft after the designated gap)."""
+    gap_every: int | None = None
+    """A 2 Ts gap after every M aircraft (the paper's generator). With it no designated
+    gap is made: ARS takes the first usable gap of the flow (``gap`` is ``any``)."""
+    resequence: ResequenceName = "gap"
+    """Conventional: after the holding ATC puts the aircraft back into the flow at the
+    IAF, into the first gap it can reach (``gap``: more holding), or ahead of the flow,
+    which gives way (``priority``: each follower delayed to keep Ts)."""
 
     def __post_init__(self) -> None:
         if not (self.spacing_s > 0 and math.isfinite(self.spacing_s)):
@@ -70,6 +89,10 @@ class Scenario:
             )
         if self.gap not in ("designated", "any"):
             raise InputRangeError(f"must be designated or any, got {self.gap!r}", field="--gap")
+        if self.go_around not in ("performance", "linear"):
+            raise InputRangeError(
+                f"must be performance or linear, got {self.go_around!r}", field="--go-around"
+            )
         if self.performance not in ("bada3", "openap"):
             raise InputRangeError(
                 f"must be bada3 or openap, got {self.performance!r}", field="--performance"
@@ -82,11 +105,38 @@ class Scenario:
             )
         if not self.t1_s >= 0:
             raise InputRangeError(f"must be 0 or more, got {self.t1_s:g}", field="--t1-s")
+        if self.flow_aircraft is not None and not (
+            self.missed_index + 2 <= self.flow_aircraft <= MAX_FLOW_AIRCRAFT
+        ):
+            raise InputRangeError(
+                f"must be {self.missed_index + 2} to {MAX_FLOW_AIRCRAFT} (the aborting aircraft "
+                f"is number {self.missed_index}, from 0), got {self.flow_aircraft}",
+                field="--flow-aircraft",
+            )
+        if self.gap_every is not None and not 1 <= self.gap_every <= MAX_FLOW_AIRCRAFT:
+            raise InputRangeError(
+                f"must be 1 to {MAX_FLOW_AIRCRAFT}, got {self.gap_every}", field="--gap-every"
+            )
+        if self.resequence not in ("gap", "priority"):
+            raise InputRangeError(
+                f"must be gap or priority, got {self.resequence!r}", field="--resequence"
+            )
 
     @property
     def n_aircraft(self) -> int:
+        if self.flow_aircraft is not None:
+            return self.flow_aircraft
         return self.missed_index + self.aircraft_to_gap + 1 + self.after_gap
 
     @property
-    def gap_leader(self) -> int:
-        return self.missed_index + self.aircraft_to_gap
+    def gap_leader(self) -> int | None:
+        """The designated gap's leader (None in a flow with a gap every M aircraft)."""
+        if self.gap_every is not None:
+            return None
+        leader = self.missed_index + self.aircraft_to_gap
+        return leader if leader < self.n_aircraft - 1 else None
+
+    @property
+    def gap_choice(self) -> GapName:
+        """The gaps ARS is offered: any, in a flow with a gap every M aircraft."""
+        return "any" if self.gap_every is not None else self.gap

@@ -92,7 +92,18 @@ def summarize(result: SimulationResult, records: pd.DataFrame | None = None) -> 
         out["missed_approach_at_s"] = result.missed_at[0]
         out["back_at_mapt_s"] = result.back_at[0]
     if result.clearance is not None:
-        out["clearance"] = [w.name for w in result.clearance.waypoints]
+        c = result.clearance
+        out["clearance"] = [w.name for w in c.waypoints]
+        out["clearance_waypoints"] = [
+            {"name": w.name, "x_m": w.x, "y_m": w.y, "alt_m": w.z, "speed_mps": w.speed}
+            for w in c.waypoints
+        ]
+        out["resequence"] = c.details.get("resequence")
+        out["extra_holding_circuits"] = c.details.get("extra_holding_circuits")
+        out["holding_extension_s"] = c.details.get("holding_extension_s")
+    out["delay_to_others_s"] = float(sum(result.delays.values()))
+    out["extra_fuel_others_kg"] = float(result.delay_fuel_kg)
+    out["delays_s"] = {str(j): d for j, d in sorted(result.delays.items())}
     if sc.missed_approach == "ars":
         out.update(_reinjection(result))
     return out

@@ -8,11 +8,13 @@ final course at the join point. ``side`` is where the downwind lies, seen by an 
 on the final course. The shape (base leg, intercept, ...) gives the fixes from the
 downwind end to the join and their path length, in closed form from the turn radius.
 
-Vertical (the reference is linear in distance between fixes): ``level`` flies the
-circuit at the join altitude, separated from the final traffic by the offset; ``above``
-flies the downwind ``vertical_step`` higher, separated vertically, and descends on the
-join to the join altitude. The climb from the go-around is at ``climb_gradient`` until
-the circuit altitude; a descent steeper than ``max_descent_gradient`` does not fit.
+Vertical: ``level`` flies the circuit at the join altitude, separated from the final
+traffic by the offset; ``above`` flies the downwind ``vertical_step`` higher, separated
+vertically, and descends on the join to the join altitude (linear in distance between
+fixes; a descent steeper than ``max_descent_gradient`` does not fit). The go-around
+climbs to the circuit altitude at maximum climb thrust (``go_around="performance"``,
+the planner builds that profile), or at ``climb_gradient`` between the fixes
+(``linear``).
 """
 
 from __future__ import annotations
@@ -128,11 +130,14 @@ class Circuit:
         z_circuit = join.alt + (st.vertical_step_m if p.level == "above" else 0.0)
         if (z_circuit - join.alt) > st.max_descent_gradient * descent_path:
             return None
-        crosswind = math.pi * radius + max(p.offset_m - 2.0 * radius, 0.0)
-        z1 = min(z_circuit, max(start.alt, start.alt + st.climb_gradient * p.climb_out_m))
-        z2 = min(z_circuit, z1 + st.climb_gradient * crosswind)
-        if z_circuit - z2 > st.climb_gradient * max(downwind, 1.0):
-            return None
+        if st.go_around == "performance":  # climbed by performance, then held
+            z1 = z2 = max(z_circuit, start.alt)
+        else:
+            crosswind = math.pi * radius + max(p.offset_m - 2.0 * radius, 0.0)
+            z1 = min(z_circuit, max(start.alt, start.alt + st.climb_gradient * p.climb_out_m))
+            z2 = min(z_circuit, z1 + st.climb_gradient * crosswind)
+            if z_circuit - z2 > st.climb_gradient * max(downwind, 1.0):
+                return None
         names = aux_names(2 + len(fixes))
         v = p.speed_mps
         wps = [

@@ -38,6 +38,7 @@ from arsim.atc.missed_approach import (
     MissedApproachContext,
 )
 from arsim.paths import ReferenceTrajectory
+from arsim.paths.go_around import with_go_around
 from arsim.paths.reference import DEFAULT_MAX_ACCEL, plan_legs, schedule_duration
 from arsim.units import KT
 
@@ -92,10 +93,15 @@ class AircraftReinjectionSystem:
 
     name = "ars"
 
-    def __init__(self, settings: ArsSettings | None = None, shapes: tuple[str, ...] | None = None):
+    def __init__(
+        self,
+        settings: ArsSettings | None = None,
+        shapes: tuple[str, ...] | None = None,
+        fallback: ConventionalMissedApproach | None = None,
+    ):
         self.settings = settings or ArsSettings()
         self.shapes = shapes
-        self.fallback = ConventionalMissedApproach()
+        self.fallback = fallback or ConventionalMissedApproach()
 
     # -- the policy ---------------------------------------------------------------------
 
@@ -118,7 +124,9 @@ class AircraftReinjectionSystem:
         fallback = self.fallback.clearance(ctx)
         return replace(
             fallback,
-            details={"fallback_reason": why.message(), "fallback": why.to_dict()},
+            details={
+                **fallback.details, "fallback_reason": why.message(), "fallback": why.to_dict()
+            },
             fallback=why,
         )
 
@@ -312,6 +320,10 @@ class AircraftReinjectionSystem:
             bank=math.radians(self.settings.bank_deg),
             arrive_at_speed=(t.waypoints[-1].name,),
         )
+        if self.settings.go_around == "performance" and ctx.performance is not None:
+            ref = with_go_around(
+                ref, ctx.performance, ctx.mass_kg, ctx.delta_temp_k, t.waypoints[0].z
+            )
         join = t.waypoints[-1]
         at_join = float(
             ref.state_at_distance(ref.waypoint_distances[len(t.waypoints) - 1]).ground_speed
@@ -356,6 +368,7 @@ class AircraftReinjectionSystem:
             reference=plan.reference,
             trail=TrailMetric.of(plan.reference, plan.gap.ghost, _remaining(ctx), plan.maneuver),
             ghost=plan.gap.ghost,
+            go_around_to=plan.waypoints[0].z,
             phase="reinjection",
             join_fix=plan.join_fix,
         )

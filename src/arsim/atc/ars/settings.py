@@ -11,6 +11,7 @@ from typing import Literal
 from arsim.units import FT, KT, NM
 
 GapChoice = Literal["designated", "any"]
+GoAround = Literal["performance", "linear"]
 
 
 @dataclass(frozen=True)
@@ -51,8 +52,12 @@ class ArsSettings:
     vertical_step_m: float = 1000.0 * FT
     """A downwind flown this much above the join altitude is vertically separated from
     traffic at the join's level (ICAO: 1000 ft below FL290)."""
+    go_around: GoAround = "performance"
+    """``performance``: the go-around climbs at maximum climb thrust to the circuit
+    altitude (:mod:`arsim.paths.go_around`); ``linear``: the reference climbs at
+    ``climb_gradient`` between the waypoints (arsim before issue 13)."""
     climb_gradient: float = 0.07
-    """Climb gradient the reference asks for after the MAPt (7 %, about 4 degrees)."""
+    """Climb gradient of the ``linear`` go-around (7 %, about 4 degrees)."""
     max_descent_gradient: float = 0.06
     """Steepest descent a maneuver may ask for (about 3.4 degrees: the 3.3-degree glide
     path at Malaga and no steeper), else the maneuver does not fit."""

@@ -1,0 +1,73 @@
+"""Putting a conventional missed approach back into the arrival flow.
+
+The aborting aircraft rejoins the approach at the IAF (TOLSU at Malaga) after its
+holding. The flow's aircraft pass the MAPt at their ideal ETAs E_1 < E_2 < ...; the
+aborting aircraft could be back there at the earliest at e (one holding circuit, as
+charted). A slot at time s keeps Ts from everyone there: |s - E_j| >= Ts for all j (timed
+at the MAPt, not at the IAF, which the aircraft reaches at its own holding speed).
+
+- ``gap``: the first slot s >= e; the aircraft holds ``m`` more circuits and its last
+  circuit's legs are lengthened so that it leaves the holding on time (ATC's expected
+  approach time).
+- ``priority``: s = e; every aircraft that would then be closer than Ts behind gives way,
+  in order: E_j' = max(E_j, E_prev' + Ts). Those delays are absorbed before the entry fix
+  (an arrival manager's delay upstream), and cost their fuel there.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+from arsim.atc.missed_approach import MissedApproachContext
+
+TOLERANCE_S = 1.0
+"""A slot may be this much closer than Ts (the gap search's tolerance), s."""
+
+
+def flow_times(ctx: MissedApproachContext, fix: str) -> list[tuple[float, int]]:
+    """(ETA at ``fix``, aircraft) of the other aircraft that will still pass it, in time order."""
+    out = []
+    for j, ref in enumerate(ctx.flow):
+        if ref is None or j == ctx.aircraft or fix not in ref.names:
+            continue
+        eta = ref.eta(fix)
+        if eta > ctx.t:
+            out.append((eta, j))
+    return sorted(out)
+
+
+def first_slot(times: Sequence[tuple[float, int]], earliest: float, spacing: float) -> float:
+    """The first time s >= earliest at least Ts (less the tolerance) from every ETA, s."""
+    need = spacing - TOLERANCE_S
+    s = earliest
+    for eta, _ in times:
+        if eta + need <= s:  # passed well before
+            continue
+        if eta - need >= s:  # the slot fits before this one
+            return s
+        s = eta + spacing  # behind it
+    return s
+
+
+def priority_delays(
+    times: Sequence[tuple[float, int]], slot: float, spacing: float
+) -> dict[int, float]:
+    """Delays (s) of the aircraft giving way to ``slot``: E_j' = max(E_j, E_prev' + Ts)."""
+    delays: dict[int, float] = {}
+    prev = slot
+    for eta, j in times:
+        if eta <= slot - spacing + TOLERANCE_S:
+            continue  # ahead by Ts or more
+        new = max(eta, prev + spacing)
+        if new - eta > 1e-9:
+            delays[j] = new - eta
+        prev = new
+    return delays
+
+
+def holding_plan(earliest: float, slot: float, circuit_s: float) -> tuple[int, float]:
+    """Extra full circuits and the stretch of the last one (s) to leave the holding at slot."""
+    wait = max(slot - earliest, 0.0)
+    extra = math.floor(wait / circuit_s) if circuit_s > 0 else 0
+    return extra, wait - extra * circuit_s

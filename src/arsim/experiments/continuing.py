@@ -1,0 +1,123 @@
+"""The conventional missed approach in a flow that goes on, against ARS in the same flow.
+
+At each spacing Ts a continuing flow (a 2 Ts gap after every ``gap_every`` aircraft, the
+paper's generator, long enough for the conventional aircraft's second approach to meet
+traffic) is flown three times: conventional sequenced into the first gap it can reach
+(more holding), conventional ahead of the flow (``priority``: the flow gives way, its
+delay and fuel counted), and ARS into the first usable gap.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import pandas as pd
+
+from arsim.airspace import load_procedure
+from arsim.performance import load_performance
+from arsim.sim import Batch, Scenario, Simulation, summarize
+
+RUNS = (("conventional", "gap"), ("conventional", "priority"), ("ars", "gap"))
+COLUMNS = [
+    "spacing_s", "flow_aircraft", "gap_every",
+    "gap_time_s", "gap_fuel_kg", "gap_extra_circuits",
+    "priority_time_s", "priority_fuel_kg", "priority_delay_to_others_s",
+    "priority_extra_fuel_others_kg",
+    "ars_time_s", "ars_fuel_kg", "ars_feasible",
+    "fuel_saving_vs_gap", "fuel_saving_vs_priority",
+]  # fmt: skip
+
+
+@dataclass(frozen=True)
+class ContinuingFlow:
+    spacings: tuple[float, ...] = (60.0, 90.0, 120.0, 150.0, 180.0)
+    gap_every: int = 6
+    aircraft: str = "A320"
+    performance: str = "bada3"
+    bada_dir: Any = None
+    procedure: str = "lemg-rwy13"
+    go_around: str = "performance"
+    horizon_s: float = 3600.0
+    """The flow goes on this long after the missed approach (the conventional's return
+    and its holding fit in it), s."""
+
+    def flow_aircraft(self, spacing_s: float) -> int:
+        """Aircraft in the flow: the missed index (2), then the horizon's worth of Ts."""
+        return 2 + math.ceil(self.horizon_s / spacing_s) + self.gap_every
+
+    def scenario(self, spacing_s: float, missed_approach: str, resequence: str) -> Scenario:
+        return Scenario(
+            procedure=self.procedure, spacing_s=spacing_s, missed_approach=missed_approach,  # type: ignore[arg-type]
+            aircraft=self.aircraft, performance=self.performance, bada_dir=self.bada_dir,
+            flow_aircraft=self.flow_aircraft(spacing_s), gap_every=self.gap_every,
+            resequence=resequence, go_around=self.go_around,  # type: ignore[arg-type]
+        )  # fmt: skip
+
+
+def run_continuing(study: ContinuingFlow) -> pd.DataFrame:
+    """One row per Ts (``COLUMNS``), all runs flown as one batch."""
+    performance = load_performance(study.performance, study.aircraft, study.bada_dir)
+    procedure = load_procedure(study.procedure)
+    keys = [(ts, ma, rs) for ts in study.spacings for ma, rs in RUNS]
+    sims = [
+        Simulation(study.scenario(ts, ma, rs), performance=performance, procedure=procedure)
+        for ts, ma, rs in keys
+    ]
+    out = {key: summarize(res) for key, res in zip(keys, Batch(sims).run(), strict=True)}
+    rows = []
+    for ts in study.spacings:
+        gap, prio, ars = (out[(ts, ma, rs)] for ma, rs in RUNS)
+        feasible = ars["reinjection"] is not None
+        ars_fuel = ars["mapt_to_mapt_fuel_kg"] if feasible else math.nan
+        prio_cost = prio["mapt_to_mapt_fuel_kg"] + prio["extra_fuel_others_kg"]
+        rows.append({
+            "spacing_s": ts, "flow_aircraft": study.flow_aircraft(ts), "gap_every": study.gap_every,
+            "gap_time_s": gap["mapt_to_mapt_s"], "gap_fuel_kg": gap["mapt_to_mapt_fuel_kg"],
+            "gap_extra_circuits": gap["extra_holding_circuits"],
+            "priority_time_s": prio["mapt_to_mapt_s"],
+            "priority_fuel_kg": prio["mapt_to_mapt_fuel_kg"],
+            "priority_delay_to_others_s": prio["delay_to_others_s"],
+            "priority_extra_fuel_others_kg": prio["extra_fuel_others_kg"],
+            "ars_time_s": ars["mapt_to_mapt_s"] if feasible else math.nan,
+            "ars_fuel_kg": ars_fuel, "ars_feasible": feasible,
+            "fuel_saving_vs_gap": 1.0 - ars_fuel / gap["mapt_to_mapt_fuel_kg"],
+            "fuel_saving_vs_priority": 1.0 - ars_fuel / prio_cost,
+        })  # fmt: skip
+    return pd.DataFrame(rows, columns=COLUMNS)
+
+
+def markdown(table: pd.DataFrame) -> list[str]:
+    """report.md's section: the table and what it says."""
+    lines = [
+        "## The conventional missed approach in a flow that goes on",
+        "",
+        "The study above lets the flow end three aircraft after the gap, so the conventional "
+        "aircraft's second approach meets no traffic. Here the flow goes on (a 2 Ts gap "
+        f"after every {int(table.gap_every.iloc[0])} aircraft, the paper's generator) and "
+        "ATC sequences it back in at the IAF: into the first gap it can reach (`gap`: more "
+        "holding), or ahead of the flow, which gives way (`priority`: the delays are "
+        "absorbed before the entry fix, at the fuel flow of level flight there). ARS takes "
+        "the first usable gap of the same flow. Fuel is MAPt to MAPt; `priority` adds the "
+        "fuel it costs the flow.",
+        "",
+        "| Ts (s) | aircraft | gap: time (s) | gap: fuel (kg) | extra circuits "
+        "| priority: time (s) | priority: fuel (kg) | flow delayed (s) | flow's extra fuel (kg) "
+        "| ARS time (s) | ARS fuel (kg) | ARS saving vs gap | vs priority |",
+        "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
+    ]
+    for r in table.itertuples():
+        ars = (
+            f"{r.ars_time_s:.0f} | {r.ars_fuel_kg:.0f} | {100 * r.fuel_saving_vs_gap:.0f} % "
+            f"| {100 * r.fuel_saving_vs_priority:.0f} %"
+            if r.ars_feasible
+            else "- | - | - | -"
+        )
+        lines.append(
+            f"| {r.spacing_s:g} | {r.flow_aircraft} | {r.gap_time_s:.0f} | {r.gap_fuel_kg:.0f} "
+            f"| {r.gap_extra_circuits} | {r.priority_time_s:.0f} | {r.priority_fuel_kg:.0f} "
+            f"| {r.priority_delay_to_others_s:.0f} | {r.priority_extra_fuel_others_kg:.0f} "
+            f"| {ars} |"
+        )
+    return [*lines, "", "![Continuing flow](continuing_flow.png)", ""]

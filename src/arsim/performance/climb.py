@@ -1,0 +1,43 @@
+"""The fastest climb the total-energy model allows: what a go-around flies.
+
+h_dot = (T_max - D) V / (m g) - V V_dot / g (m/s): the TEM of the paper's section 4
+(T - D = m g h_dot / V + m V_dot) solved for h_dot at BADA 3 maximum climb thrust, the
+drag D with the climb polar Algorithm 1 selects when climbing (h_dot >= 1 m/s: IC).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import numpy.typing as npt
+
+from arsim.performance.model import PerformanceModel
+from arsim.units import G0
+
+PROBE_RATE = 1.0
+"""A climb rate at which every model selects its climb polar, m/s (Algorithm 1's 1 m/s)."""
+
+
+def max_climb_rate(
+    performance: PerformanceModel,
+    tas: npt.ArrayLike,
+    tas_rate: npt.ArrayLike,
+    alt: npt.ArrayLike,
+    mass: npt.ArrayLike,
+    bank: npt.ArrayLike = 0.0,
+    delta_temp: npt.ArrayLike = 0.0,
+    *,
+    density: npt.ArrayLike | None = None,
+) -> npt.NDArray[np.float64]:
+    """Climb rate (m/s) at maximum climb thrust, speed tas (m/s) changing at tas_rate (m/s^2).
+
+    alt m, mass kg, bank rad, delta_temp K; may be negative (the thrust cannot hold the
+    speed change level).
+    """
+    v = np.asarray(tas, dtype=float)
+    m = np.asarray(mass, dtype=float)
+    climbing = performance.thrust(
+        v, 0.0, 0.0, alt, PROBE_RATE, m, bank, delta_temp, density=density
+    )
+    drag = climbing - m * G0 * PROBE_RATE / v
+    t_max = performance.max_climb_thrust(alt, v, delta_temp)
+    return (t_max - drag) * v / (m * G0) - v * np.asarray(tas_rate, dtype=float) / G0

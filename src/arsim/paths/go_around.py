@@ -38,7 +38,9 @@ def go_around_climb(
     """Distances (m) and altitudes (m) of the climb to ``target_alt``; None when already there."""
     if not target_alt > start_alt:
         return None
-    t = reference.t0 + np.arange(0.0, reference.duration + STEP_S, STEP_S)
+    # No go-around climbs for longer than the climb at 1 m/s would take.
+    horizon = min(reference.duration, (target_alt - start_alt) / 1.0) + STEP_S
+    t = reference.t0 + np.arange(0.0, horizon, STEP_S)
     st = reference.state_at(t)
     v = np.maximum(st.ground_speed, 1.0)
     v_dot = np.gradient(v, STEP_S) if v.size > 1 else np.zeros_like(v)

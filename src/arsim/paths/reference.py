@@ -265,6 +265,7 @@ class ReferenceTrajectory:
         transit_only: bool = False,
         arrive_at_speed: Collection[str] = (),
         vertical: tuple[ArrayLike, ArrayLike] | None = None,
+        _legs: Sequence[DubinsPath] | None = None,
     ):
         wps = tuple(waypoints)
         if len(wps) < (2 if start is None else 1):
@@ -298,7 +299,11 @@ class ReferenceTrajectory:
         self.max_accel = float(max_accel)
         self._t0 = float(t0)
 
-        legs = plan_legs(targets, pose, v_start, bank, transit_only=transit_only)
+        legs = (
+            list(_legs)  # the same path again (with_vertical): the legs are known
+            if _legs is not None
+            else plan_legs(targets, pose, v_start, bank, transit_only=transit_only)
+        )
         self.legs: tuple[DubinsPath, ...] = tuple(legs)
         lengths = [leg.length for leg in legs]
         leg_s0 = np.concatenate(([0.0], np.cumsum(lengths)))
@@ -376,7 +381,9 @@ class ReferenceTrajectory:
         self, vertical: tuple[ArrayLike, ArrayLike] | None
     ) -> ReferenceTrajectory:
         """The same horizontal path and speeds with the altitude ``vertical`` at its start."""
-        return ReferenceTrajectory(**{**self._args, "t0": self._t0}, vertical=vertical)
+        return ReferenceTrajectory(
+            **{**self._args, "t0": self._t0}, vertical=vertical, _legs=self.legs
+        )
 
     def shifted(self, dt: float) -> ReferenceTrajectory:
         """The same trajectory flown dt seconds later (shares the arrays, no recomputation)."""

@@ -109,7 +109,8 @@ def paper(
         ContinuingFlow(
             spacings=ts, aircraft=aircraft, performance=models[0],
             bada_dir=bada_dir if models[0] == "bada3" else None, go_around=go_around,
-        )
+        ),
+        jobs=jobs or os.cpu_count() or 1,
     )  # fmt: skip
     wall = time.perf_counter() - start
     others = {m: results[m][1] for m in models[1:]}

@@ -10,6 +10,8 @@ delay and fuel counted), and ARS into the first usable gap.
 from __future__ import annotations
 
 import math
+from concurrent.futures import ProcessPoolExecutor
+from contextlib import nullcontext
 from dataclasses import dataclass
 from typing import Any
 
@@ -56,16 +58,29 @@ class ContinuingFlow:
         )  # fmt: skip
 
 
-def run_continuing(study: ContinuingFlow) -> pd.DataFrame:
-    """One row per Ts (``COLUMNS``), all runs flown as one batch."""
+def _summaries(study: ContinuingFlow, keys: list[tuple[float, str, str]]) -> list[dict[str, Any]]:
+    """The summaries of the runs ``keys`` (Ts, policy, resequence), flown as one batch."""
     performance = load_performance(study.performance, study.aircraft, study.bada_dir)
     procedure = load_procedure(study.procedure)
-    keys = [(ts, ma, rs) for ts in study.spacings for ma, rs in RUNS]
     sims = [
         Simulation(study.scenario(ts, ma, rs), performance=performance, procedure=procedure)
         for ts, ma, rs in keys
     ]
-    out = {key: summarize(res) for key, res in zip(keys, Batch(sims).run(), strict=True)}
+    return [summarize(res) for res in Batch(sims).run()]
+
+
+def run_continuing(study: ContinuingFlow, jobs: int = 1) -> pd.DataFrame:
+    """One row per Ts (``COLUMNS``); the runs dealt into ``jobs`` batches, one per process."""
+    keys = [(ts, ma, rs) for ts in study.spacings for ma, rs in RUNS]
+    shares = [keys[i::jobs] for i in range(max(jobs, 1))]
+    away = [share for share in shares[1:] if share]
+    summaries: dict[tuple[float, str, str], dict[str, Any]] = {}
+    with ProcessPoolExecutor(max_workers=len(away)) if away else nullcontext() as pool:
+        futures = [pool.submit(_summaries, study, share) for share in away] if pool else []
+        summaries.update(zip(shares[0], _summaries(study, shares[0]), strict=True))
+        for future, share in zip(futures, away, strict=True):
+            summaries.update(zip(share, future.result(), strict=True))
+    out = summaries
     rows = []
     for ts in study.spacings:
         gap, prio, ars = (out[(ts, ma, rs)] for ma, rs in RUNS)

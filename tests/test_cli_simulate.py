@@ -65,6 +65,12 @@ def test_writes_trajectories_and_summary(
         (["--missed-approach", "teleport"], "--missed-approach"),
         (["--mass-kg", "1000"], "--mass-kg"),
         (["--missed-approach", "ars", "--gap", "nearest"], "--gap"),
+        (["--spacing-s", "1e6"], "--spacing-s"),  # the flow would take days to enter
+        (["--flow-aircraft", "2000", "--spacing-s", "180"], "--flow-aircraft"),
+        (["--flow-aircraft", "3"], "--flow-aircraft"),
+        (["--gap-every", "0"], "--gap-every"),
+        (["--resequence", "first"], "--resequence"),
+        (["--go-around", "fast"], "--go-around"),
     ],
 )
 def test_impossible_options_get_one_line_and_no_files(

@@ -17,6 +17,9 @@ ResequenceName = Literal["gap", "priority"]
 MAX_FLOW_AIRCRAFT = 2000
 """Most aircraft in one scenario's flow (a bound checked before any work starts)."""
 
+MAX_FLOW_SPAN_S = 48 * 3600.0
+"""Longest a flow may take to enter, s (2 (N - 1) Ts at most, gaps included)."""
+
 
 @dataclass(frozen=True)
 class Scenario:
@@ -116,6 +119,13 @@ class Scenario:
         if self.gap_every is not None and not 1 <= self.gap_every <= MAX_FLOW_AIRCRAFT:
             raise InputRangeError(
                 f"must be 1 to {MAX_FLOW_AIRCRAFT}, got {self.gap_every}", field="--gap-every"
+            )
+        span = 2.0 * (self.n_aircraft - 1) * self.spacing_s
+        if span > MAX_FLOW_SPAN_S:
+            raise InputRangeError(
+                f"{self.n_aircraft} aircraft {self.spacing_s:g} s apart would take up to "
+                f"{span / 3600:.0f} h to enter; at most {MAX_FLOW_SPAN_S / 3600:.0f} h",
+                field="--flow-aircraft" if self.flow_aircraft is not None else "--spacing-s",
             )
         if self.resequence not in ("gap", "priority"):
             raise InputRangeError(

@@ -558,6 +558,9 @@ class SeparationMonitor:
 
     minima: SeparationMinima = field(default_factory=SeparationMinima)
     exclude: Iterable[object] = ()
+    only: object | None = None
+    """Judge only the pairs that include this aircraft (all aircraft still make the
+    history the time rule reads): a planner checking one aircraft's new route."""
     _exclude: npt.NDArray[Any] = field(init=False, repr=False)
     _last_t: float = field(default=-math.inf, init=False, repr=False)
     _n_records: int = field(default=0, init=False, repr=False)
@@ -616,6 +619,9 @@ class SeparationMonitor:
         pairs_per_group = counts * (counts - 1) // 2
         for lo, hi in _chunks(pairs_per_group):
             i, j, group = _pair_indices(counts, lo, hi, recs.starts)
+            if self.only is not None:
+                mine = (recs.ids[i] == self.only) | (recs.ids[j] == self.only)
+                i, j, group = i[mine], j[mine], group[mine]
             self._pair_records += i.size
             if i.size == 0:
                 continue
@@ -693,29 +699,38 @@ def _episodes(samples: list[dict[str, npt.NDArray[Any]]]) -> pd.DataFrame:
     "Consecutive" counts distinct record times of the input, so a record at which the pair
     is separated, or at which one of the two is absent, ends an episode; a stretch of time
     with no record at all does not (there is nothing to say the conflict stopped).
+    Sorted and reduced with numpy (a planner judges many candidate routes).
     """
     if not samples:
         return _empty_conflicts()
-    s = pd.DataFrame({key: np.concatenate([part[key] for part in samples]) for key in samples[0]})
-    s = s.sort_values(["a", "b", "rule", "record"], kind="stable").reset_index(drop=True)
-    new = (
-        (s["a"] != s["a"].shift())
-        | (s["b"] != s["b"].shift())
-        | (s["rule"] != s["rule"].shift())
-        | (s["record"] != s["record"].shift() + 1)
+    col = {key: np.concatenate([part[key] for part in samples]) for key in samples[0]}
+    a_code, a_ids = pd.factorize(col["a"], sort=True)
+    b_code, b_ids = pd.factorize(col["b"], sort=True)
+    order = np.lexsort((col["record"], col["rule"], b_code, a_code))
+    a_code, b_code = a_code[order], b_code[order]
+    rule, record = col["rule"][order], col["record"][order]
+    new = np.ones(order.size, dtype=bool)
+    new[1:] = (
+        (a_code[1:] != a_code[:-1])
+        | (b_code[1:] != b_code[:-1])
+        | (rule[1:] != rule[:-1])
+        | (record[1:] != record[:-1] + 1)
     )
-    g = s.groupby(new.cumsum(), sort=False)
+    starts = np.flatnonzero(new)
+    t, h, v, spacing = (col[k][order] for k in ("t", "h", "v", "spacing"))
+    with np.errstate(invalid="ignore"):  # an all-NaN spacing stays NaN
+        min_spacing = np.fmin.reduceat(spacing, starts)
     out = pd.DataFrame(
         {
-            "aircraft_a": g["a"].first().to_numpy(dtype=object),
-            "aircraft_b": g["b"].first().to_numpy(dtype=object),
-            "rule": _RULE_NAMES[g["rule"].first().to_numpy()],
-            "t_start_s": g["t"].min().to_numpy(dtype=float),
-            "t_end_s": g["t"].max().to_numpy(dtype=float),
-            "n_records": g["t"].size().to_numpy(dtype=np.int64),
-            "min_horizontal_nm": g["h"].min().to_numpy(dtype=float) / NM,
-            "min_vertical_ft": g["v"].min().to_numpy(dtype=float) / FT,
-            "min_time_spacing_s": g["spacing"].min().to_numpy(dtype=float),
+            "aircraft_a": np.asarray(a_ids, dtype=object)[a_code[starts]],
+            "aircraft_b": np.asarray(b_ids, dtype=object)[b_code[starts]],
+            "rule": _RULE_NAMES[rule[starts]],
+            "t_start_s": np.minimum.reduceat(t, starts).astype(float),
+            "t_end_s": np.maximum.reduceat(t, starts).astype(float),
+            "n_records": np.diff(np.append(starts, order.size)).astype(np.int64),
+            "min_horizontal_nm": np.minimum.reduceat(h, starts) / NM,
+            "min_vertical_ft": np.minimum.reduceat(v, starts) / FT,
+            "min_time_spacing_s": min_spacing.astype(float),
         }
     )
     out = out.sort_values(["t_start_s", "aircraft_a", "aircraft_b", "rule"], kind="stable")
@@ -735,12 +750,14 @@ def check_separation_arrays(
     ghost: npt.ArrayLike | None = None,
     minima: SeparationMinima | None = None,
     exclude: Iterable[object] = (),
+    only: object | None = None,
 ) -> SeparationReport:
     """Judge all records at once from plain arrays (see :meth:`SeparationMonitor.update`).
 
-    Rows may come in any order; ``minima`` defaults to 3 NM / 1000 ft with no time rule.
+    Rows may come in any order; ``minima`` defaults to 3 NM / 1000 ft with no time rule;
+    ``only``: judge only the pairs that include that aircraft.
     """
-    monitor = SeparationMonitor(minima or SeparationMinima(), exclude=exclude)
+    monitor = SeparationMonitor(minima or SeparationMinima(), exclude=exclude, only=only)
     monitor.update(
         t_s, aircraft, x_m, y_m, alt_m,
         on_final=on_final, dist_to_threshold_m=dist_to_threshold_m, speed_mps=speed_mps,

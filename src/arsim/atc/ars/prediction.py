@@ -65,7 +65,7 @@ def predicted_separation(
     report = check_separation_arrays(
         cols[0], cols[1], cols[2], cols[3], cols[4],
         on_final=cols[5], dist_to_threshold_m=cols[6], speed_mps=cols[7],
-        minima=SeparationMinima(time_s=ctx.spacing_s),
+        minima=SeparationMinima(time_s=ctx.spacing_s), only=ctx.aircraft,
     )  # fmt: skip
     mine = report.involving(ctx.aircraft)
     mine = mine[mine.t_end_s >= ctx.t]

@@ -12,7 +12,6 @@ from rich.table import Table
 
 from arsim.cli import options
 from arsim.errors import InputRangeError
-from arsim.performance import CONFIG_NAMES, Bada3Performance, PerformanceModel, load_performance
 from arsim.units import FPM, FT, KT
 
 
@@ -35,6 +34,13 @@ def fuel(
     as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object.")] = False,
 ) -> None:
     """Thrust and fuel flow of one flight state (BADA 3 total-energy model, or OpenAP)."""
+    from arsim.performance import (
+        CONFIG_NAMES,
+        Bada3Performance,
+        PerformanceModel,
+        load_performance,
+    )
+
     if performance == "bada3":
         perf: PerformanceModel = Bada3Performance.load(
             aircraft, bada_dir, strict_paper=strict_paper

@@ -10,7 +10,6 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Annotated
 
-import pandas as pd
 import typer
 from rich.console import Console
 from rich.progress import (
@@ -22,8 +21,6 @@ from rich.table import Table
 from arsim.atomic import atomic_write, atomic_write_bytes
 from arsim.cli import options
 from arsim.errors import ArsimUserError
-from arsim.performance import MODELS, load_performance
-from arsim.sim import write_outputs
 
 
 def _spacings(text: str) -> tuple[float, ...]:
@@ -60,11 +57,15 @@ def paper(
     go_around: options.GoAround = "performance",
 ) -> None:
     """Conventional against ARS at Málaga RWY 13 for every Ts and k: table, figures, report."""
+    import pandas as pd
+
     from arsim.experiments.continuing import ContinuingFlow, run_continuing
     from arsim.experiments.paper import EXAMPLE, Example, PaperStudy, run_study
     from arsim.experiments.report import claims, report
+    from arsim.performance import load_performance
     from arsim.plots import paper as figures
     from arsim.plots.maneuver import maneuver_figure
+    from arsim.sim import write_outputs
 
     ts = _spacings(spacings)
     options.check_go_around(go_around)
@@ -171,6 +172,8 @@ def _pct(fraction: float) -> str:
 
 
 def _models(text: str) -> list[str]:
+    from arsim.performance.model import MODELS
+
     models = [m.strip() for m in text.split(",") if m.strip()]
     if not models or any(m not in MODELS for m in models) or len(set(models)) < len(models):
         raise ArsimUserError(

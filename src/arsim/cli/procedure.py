@@ -15,8 +15,6 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
-from arsim.airspace import bundled_text, list_procedures, load_procedure
-from arsim.airspace.plot import FORMATS, save_figure
 from arsim.atomic import atomic_write_bytes
 from arsim.errors import ArsimUserError
 from arsim.units import FT, KT, MIN, NM
@@ -35,6 +33,8 @@ Target = Annotated[
 @app.command("list")
 def list_() -> None:
     """The bundled procedures, with a one-line description each."""
+    from arsim.airspace import list_procedures
+
     table = Table(title="Bundled procedures")
     table.add_column("name")
     table.add_column("description")
@@ -50,6 +50,8 @@ def export(
     force: Annotated[bool, typer.Option(help="Overwrite an existing file.")] = False,
 ) -> None:
     """Write a bundled procedure file (with its comments) for you to copy and edit."""
+    from arsim.airspace import bundled_text
+
     text = bundled_text(name)
     _check_output(output, force, "--output")
     atomic_write_bytes(output, text.encode("utf-8"))
@@ -59,6 +61,8 @@ def export(
 @app.command()
 def check(procedure: Target) -> None:
     """Validate a procedure; print a short summary (exit 0) or the first error (exit 2)."""
+    from arsim.airspace import load_procedure
+
     p = load_procedure(procedure)
     ma, rwy, hold = p.missed_approach, p.runway, p.holding
     route = p.approach
@@ -89,6 +93,9 @@ def show(
     out: Annotated[Path, typer.Option("--out", "-o", help="Figure to write: .png or .pdf.")],
 ) -> None:
     """Draw the procedure: a 3D view of the approach and a top view with the missed approach."""
+    from arsim.airspace import load_procedure
+    from arsim.airspace.plot import FORMATS, save_figure
+
     if out.suffix.lower() not in FORMATS:
         raise ArsimUserError(
             f"unsupported figure type {out.suffix or '(none)'!r}; use .png, .pdf or .svg",

@@ -10,8 +10,6 @@ from rich.console import Console
 
 from arsim.cli import options
 from arsim.errors import ArsimUserError
-from arsim.sim import Scenario, Simulation, SimulationError, write_outputs
-from arsim.sim.scenario import MissedApproachName
 from arsim.units import NM
 
 
@@ -77,6 +75,9 @@ def simulate(
     plot: Annotated[bool, typer.Option(help="Also draw DIR/maneuver.png (top view).")] = False,
 ) -> None:
     """Fly the arrival flow with one missed approach; write the 1 Hz records and a summary."""
+    from arsim.sim import Scenario, Simulation, SimulationError, write_outputs
+    from arsim.sim.scenario import MissedApproachName
+
     if missed_approach not in ("conventional", "ars", "none"):
         raise ArsimUserError(
             f"must be conventional, ars or none, got {missed_approach!r}", field="--missed-approach"

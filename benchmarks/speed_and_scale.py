@@ -6,10 +6,15 @@
    0-4, all ARS, flown to the last landing), and the same 100 flown one by one.
 3. The wall time of the default ``arsim paper`` (a fresh process: imports, the 45 runs on
    every core, the figures and the report).
-4. BlueSky 1.1 headless (bluesky-simulator, OpenAP performance, its default 0.05 s step)
-   on the same flow as 1 (exported with ``arsim export --format scn``) for the same
-   simulated time, in its own process (it keeps global state); skipped when it is not
-   installed.
+4. BlueSky 1.1 headless (bluesky-simulator, OpenAP performance) on the same flow as 1
+   (exported with ``arsim export --format scn``) for the same simulated time, in its own
+   process (it keeps global state), at its default 0.05 s step and at arsim's 1 s step
+   (``DT 1``); skipped when it is not installed. The ratios are printed for both: at an
+   equal step they compare the same number of steps.
+
+What each timer counts: arsim, ``Simulation(...).run()`` (building the scenario, the
+flight, ATC's planning and the records; not writing files); BlueSky, its ``sim.step()``
+loop after ``IC`` and ``OP`` (not its start-up).
 
 Aircraft-seconds count airborne aircraft times simulated seconds (arsim records each
 airborne aircraft once per simulated second). Run: python benchmarks/speed_and_scale.py
@@ -38,6 +43,8 @@ from bluesky import stack
 bs.init(mode="sim", detached=True)
 stack.stack("IC " + sys.argv[1])
 stack.stack("OP")
+if sys.argv[3] != "default":
+    stack.stack("DT " + sys.argv[3])
 end = float(sys.argv[2])
 ac_seconds, last, start = 0.0, 0.0, time.perf_counter()
 while bs.sim.simt < end:
@@ -65,7 +72,7 @@ def hundred() -> list[Scenario]:
     ]
 
 
-def bluesky(result: SimulationResult) -> tuple[float, float, float] | str:
+def bluesky(result: SimulationResult, dt: str = "default") -> tuple[float, float, float] | str:
     """(aircraft-s, wall s, step s) of BlueSky on the flow of ``result``, or why not."""
     end = max(result.landed.values())
     with tempfile.TemporaryDirectory() as tmp:
@@ -74,7 +81,7 @@ def bluesky(result: SimulationResult) -> tuple[float, float, float] | str:
         scn = Path(tmp) / "malaga.scn"
         scn.write_text(to_scn(load_run(run_dir)))
         out = subprocess.run(
-            [sys.executable, "-c", BLUESKY, str(scn), str(end)],
+            [sys.executable, "-c", BLUESKY, str(scn), str(end), dt],
             capture_output=True,
             text=True,
             env={**os.environ, "HOME": tmp},
@@ -118,14 +125,15 @@ def main() -> None:
         + (f" (the study itself: {study.group(1)} s)" if study else "")
     )
 
-    other = bluesky(result)
-    if isinstance(other, str):
-        print(f"BlueSky: not measured ({other})")
-        return
-    ac_s, wall, dt = other
-    reference = line(f"BlueSky headless, the same flow (step {dt:g} s)", ac_s, wall)
-    print(f"ratio arsim / BlueSky: {single / reference:.0f}x one scenario, "
-          f"{batched / reference:.0f}x batched")  # fmt: skip
+    for step in ("default", "1.0"):
+        other = bluesky(result, step)
+        if isinstance(other, str):
+            print(f"BlueSky: not measured ({other})")
+            return
+        ac_s, wall, dt = other
+        reference = line(f"BlueSky headless, the same flow (step {dt:g} s)", ac_s, wall)
+        print(f"ratio arsim (1 s step) / BlueSky ({dt:g} s step): {single / reference:.0f}x one "
+              f"scenario, {batched / reference:.0f}x batched")  # fmt: skip
 
 
 if __name__ == "__main__":

@@ -31,8 +31,20 @@ app.add_typer(sweep.app, name="sweep")
 app.command("sweep-summary")(sweep.sweep_summary)
 
 
+def _version(value: bool) -> None:
+    if value:
+        from arsim import __version__
+
+        typer.echo(f"arsim {__version__}")
+        raise typer.Exit()
+
+
 @app.callback()
-def _root() -> None:
+def _root(
+    version: bool = typer.Option(
+        False, "--version", callback=_version, is_eager=True, help="Print the version and exit."
+    ),
+) -> None:
     """Missed approaches in fast time: the charted procedure against aircraft reinjection (ARS)."""
 
 

@@ -7,7 +7,7 @@ integrates dynamics (the engine builds the reference trajectory and the aircraft
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any, Literal, Protocol
 
@@ -105,8 +105,11 @@ class ConventionalMissedApproach:
 
     name = "conventional"
 
-    def __init__(self, resequence: str = "gap"):
+    def __init__(self, resequence: str = "gap", go_around: str = "performance"):
         self.resequence = resequence
+        self.go_around = go_around
+        """``performance``: the reference climbs at maximum climb thrust to the missed
+        approach altitude (:mod:`arsim.paths.go_around`); ``linear``: between waypoints."""
 
     def clearance(self, ctx: MissedApproachContext) -> Clearance:
         """The whole conventional missed approach from the MAPt back to the threshold."""
@@ -118,15 +121,15 @@ class ConventionalMissedApproach:
         # and all share the approach's speeds only once on it.
         rejoin = proc.mapt.name
 
-        def route(extra: int = 0, extension: float = 0.0) -> tuple[tuple[Waypoint, ...], float]:
-            wps = tuple(proc.conventional_missed_approach(
-                include_mapt=True, extra_circuits=extra, extension_s=extension))  # fmt: skip
-            ref = ReferenceTrajectory(
+        def route(extra: int = 0, extension: float = 0.0) -> ReferenceTrajectory:
+            wps = proc.conventional_missed_approach(
+                include_mapt=True, extra_circuits=extra, extension_s=extension)  # fmt: skip
+            return ReferenceTrajectory(
                 wps, ctx.pose, start_alt=ctx.alt, start_speed=ctx.speed, t0=ctx.t
             )
-            return wps, ref.eta(rejoin)
 
-        waypoints, earliest = route()
+        reference = route()
+        earliest = reference.eta(rejoin)
         times = seq.flow_times(ctx, rejoin)
         details: dict[str, Any] = {"resequence": self.resequence, "earliest_at_mapt_s": earliest}
         delays: dict[int, float] = {}
@@ -137,38 +140,50 @@ class ConventionalMissedApproach:
         else:
             slot = seq.first_slot(times, earliest, ctx.spacing_s)
             if slot - earliest > 0.5:
-                base = max(proc.missed_approach.holding.turns, 1)
-                circuit = route(1)[1] - earliest if base else 0.0
+                circuit = route(1).eta(rejoin) - earliest
                 extra, extension = seq.holding_plan(earliest, slot, circuit)
                 if proc.missed_approach.holding.turns == 0 and extra == 0:
                     extra = 1  # a circuit to stretch
-                waypoints, arrival = route(extra, extension)
                 # The reference's circuit is not exactly the racetrack's: time the exit.
-                extension = _exit_extension(route, extra, extension, slot, arrival)
-                waypoints, _ = route(extra, extension)
+                extension = _exit_extension(route, rejoin, extra, extension, slot)
+                reference = route(extra, extension)
         details.update(
             slot_at_mapt_s=slot, extra_holding_circuits=extra, holding_extension_s=extension,
             delays={str(j): d for j, d in delays.items()},
         )  # fmt: skip
+        if self.go_around == "performance" and ctx.performance is not None:
+            from arsim.paths.go_around import with_go_around
+
+            reference = with_go_around(
+                reference, ctx.performance, ctx.mass_kg, ctx.delta_temp_k, altitude
+            )
+        waypoints = reference.waypoints
         return Clearance(
             self.name, waypoints, details, climb_out_to=waypoints[0].name,
-            go_around_to=altitude, delays=delays,
+            reference=reference, go_around_to=altitude, delays=delays,
         )  # fmt: skip
 
 
 def _exit_extension(
-    route: Any, extra: int, extension: float, slot: float, arrival: float
+    route: Callable[[int, float], ReferenceTrajectory],
+    fix: str,
+    extra: int,
+    extension: float,
+    slot: float,
 ) -> float:
-    """The stretch (s) of the last circuit that brings the aircraft to the fix at ``slot``."""
+    """The stretch (s) of the last circuit that brings the aircraft to ``fix`` at ``slot``."""
     from scipy.optimize import brentq
 
-    if abs(arrival - slot) < 0.05:
-        return extension
-
     def late(x: float) -> float:
-        return float(route(extra, x)[1] - slot)
+        return route(extra, x).eta(fix) - slot
 
-    lo, hi = 0.0, max(2.0 * extension, 60.0)
-    while late(hi) < 0.0:
+    if abs(late(extension)) < 0.05:
+        return extension
+    if late(0.0) >= 0.0:
+        return 0.0
+    hi = max(2.0 * extension, 60.0)
+    for _ in range(40):  # each stretch adds its own time: a bracket is a few doublings away
+        if late(hi) >= 0.0:
+            return float(brentq(late, 0.0, hi, xtol=0.01))
         hi *= 2.0
-    return float(brentq(late, lo, hi, xtol=0.01)) if late(lo) < 0.0 else 0.0
+    return extension

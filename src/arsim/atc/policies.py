@@ -21,11 +21,14 @@ def _ars(*, t1_s: float = 240.0, gap: str = "designated", designated_leader: int
     settings = ArsSettings(
         t1_s=t1_s, gap=gap, designated_leader=designated_leader, go_around=go_around,  # type: ignore[arg-type]
     )  # fmt: skip
-    return AircraftReinjectionSystem(settings, fallback=ConventionalMissedApproach(resequence))
+    fallback = ConventionalMissedApproach(resequence, go_around)
+    return AircraftReinjectionSystem(settings, fallback=fallback)
 
 
 POLICIES: dict[str, PolicyFactory] = {
-    "conventional": lambda resequence="gap", **_: ConventionalMissedApproach(resequence),
+    "conventional": lambda resequence="gap", go_around="performance", **_: (
+        ConventionalMissedApproach(resequence, go_around)
+    ),
     "ars": _ars,
 }
 """Every missed-approach policy by the name scenarios and the CLI use."""

@@ -96,7 +96,8 @@ class SimulationRun:
         names = self.summary.get("clearance") or []
         listed = self.summary.get("clearance_waypoints")
         if listed and [w.get("name") for w in listed] == list(names):
-            return [self._waypoint(w) for w in listed]
+            courses = {a.name: a.course for a in self.ars_waypoints()}
+            return [self._waypoint(w, courses.get(str(w["name"]), math.nan)) for w in listed]
         known: dict[str, Waypoint] = {}
         for w in [
             *self.procedure.waypoints.values(),
@@ -118,12 +119,10 @@ class SimulationRun:
             )
         return [known[n] for n in names]
 
-    def _waypoint(self, w: dict[str, Any]) -> Waypoint:
+    def _waypoint(self, w: dict[str, Any], course: float = math.nan) -> Waypoint:
         """A waypoint of summary.json (x_m, y_m, alt_m, speed_mps), lat/lon filled."""
         x, y = float(w["x_m"]), float(w["y_m"])
         lat, lon = self.procedure.frame.to_geodetic(x, y)
-        ars = {a.name: a for a in self.ars_waypoints()}
-        course = ars[w["name"]].course if w["name"] in ars else math.nan
         return Waypoint(
             str(w["name"]), x, y, float(w["alt_m"]), float(w["speed_mps"]), float(lat),
             float(lon), course=course,

@@ -278,6 +278,8 @@ class Simulation:
         )
         clearance = self.policy.clearance(ctx)
         self.result.clearance = clearance
+        # The reference ATC predicted with is the one flown; a policy that gave none gets
+        # its waypoints flown, climbing by performance to its go-around altitude.
         reference = clearance.reference
         if reference is None:
             reference = ReferenceTrajectory(

@@ -101,7 +101,7 @@ class AircraftReinjectionSystem:
     ):
         self.settings = settings or ArsSettings()
         self.shapes = shapes
-        self.fallback = fallback or ConventionalMissedApproach()
+        self.fallback = fallback or ConventionalMissedApproach(go_around=self.settings.go_around)
 
     # -- the policy ---------------------------------------------------------------------
 

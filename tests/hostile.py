@@ -1,0 +1,90 @@
+"""Running ``arsim`` on hostile input in the test process: bounded in time, one line out.
+
+Every hostile-input test asks the same of a command: exit 0, or exit 1/2 with exactly
+one line on stderr and no traceback, within a time bound, and no file outside its
+output changed.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import hashlib
+import io
+import os
+import signal
+from collections.abc import Iterator
+from dataclasses import dataclass
+from pathlib import Path
+
+from arsim.cli import main
+
+
+class Hang(BaseException):
+    """The command ran past its time bound (a BaseException: no `except Exception` hides it)."""
+
+
+@dataclass
+class Outcome:
+    code: int
+    stdout: str
+    stderr: str
+
+    @property
+    def lines(self) -> list[str]:
+        return [line for line in self.stderr.splitlines() if line.strip()]
+
+    def refused(self, *words: str) -> None:
+        """Exit 2 with one ``error:`` line on stderr that contains every word."""
+        assert self.code == 2, (self.code, self.stderr)
+        assert len(self.lines) == 1, self.stderr
+        assert self.lines[0].startswith("error: "), self.stderr
+        for word in words:
+            assert word in self.lines[0], (word, self.lines[0])
+
+    def clean(self) -> None:
+        """Exit 0, or exit 1/2 with exactly one line on stderr, no traceback."""
+        assert "Traceback" not in self.stderr, self.stderr
+        if self.code != 0:
+            assert self.code in (1, 2), (self.code, self.stderr)
+            assert len(self.lines) == 1, self.stderr
+
+
+@contextlib.contextmanager
+def _time_bound(seconds: float) -> Iterator[None]:
+    def alarm(signum: int, frame: object) -> None:
+        raise Hang(f"still running after {seconds} s")
+
+    previous = signal.signal(signal.SIGALRM, alarm)
+    signal.setitimer(signal.ITIMER_REAL, seconds)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
+
+
+def arsim(*argv: str, cwd: Path | None = None, seconds: float = 30.0) -> Outcome:
+    """Run ``arsim argv`` in this process (in ``cwd``), at most ``seconds`` of wall clock."""
+    out, err = io.StringIO(), io.StringIO()
+    here = Path.cwd()
+    code = 0
+    try:
+        if cwd is not None:
+            os.chdir(cwd)
+        with _time_bound(seconds), contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+            try:
+                main(list(argv))
+            except SystemExit as exc:
+                code = exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 1)
+    finally:
+        os.chdir(here)
+    return Outcome(code, out.getvalue(), err.getvalue())
+
+
+def snapshot(root: Path, *, skip: tuple[Path, ...] = ()) -> dict[str, str]:
+    """Digest of every file under ``root`` (but ``skip``): compare two to see what changed."""
+    files = {}
+    for path in sorted(root.rglob("*")):
+        if path.is_file() and not any(path.is_relative_to(s) for s in skip):
+            files[str(path.relative_to(root))] = hashlib.sha256(path.read_bytes()).hexdigest()
+    return files

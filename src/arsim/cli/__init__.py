@@ -50,8 +50,13 @@ def _root(
 
 def main(argv: list[str] | None = None) -> None:
     """Entry point of the console script; ``argv`` defaults to ``sys.argv[1:]``."""
+    args = sys.argv[1:] if argv is None else list(argv)
+    for i, arg in enumerate(args):  # typer turns '' into Path('.'): the current directory
+        if arg == "" or (arg.startswith("--") and arg.endswith("=") and "=" not in arg[:-1]):
+            name = arg[:-1] if arg else (args[i - 1] if i and args[i - 1].startswith("-") else "")
+            fail(f"{name or 'argument ' + str(i + 1)}: must not be empty")
     try:
-        code = app(args=argv, prog_name="arsim", standalone_mode=False)
+        code = app(args=args, prog_name="arsim", standalone_mode=False)
     except ArsimUserError as exc:
         fail(str(exc))
     except KeyboardInterrupt:

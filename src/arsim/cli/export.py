@@ -31,9 +31,12 @@ def export(
     extrude: Annotated[
         bool, typer.Option(help="KML: drop a curtain from each track to the ground.")
     ] = False,
+    force: Annotated[
+        bool, typer.Option(help="Overwrite an existing file (never the run's own files).")
+    ] = False,
 ) -> None:
     """Write a run's trajectories, waypoints and maneuver for Google Earth, QGIS or BlueSky."""
     from arsim.exports import export as run_export  # pandas, simplekml: only when used
 
-    path = run_export(directory, format, output, extrude=extrude)
+    path = run_export(directory, format, output, extrude=extrude, force=force)
     Console().print(f"wrote {path}", soft_wrap=True)

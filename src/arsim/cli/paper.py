@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-import os
 import time
 from collections.abc import Callable
 from dataclasses import replace
@@ -19,8 +18,15 @@ from rich.progress import (
 from rich.table import Table
 
 from arsim.atomic import atomic_write, atomic_write_bytes
+from arsim.bounds import MAX_SPACING_S, check_range, max_jobs
 from arsim.cli import options
 from arsim.errors import ArsimUserError
+
+MAX_SPACINGS = 50
+"""Most spacings in one study (each is max_aircraft_to_gap + 1 cases, two runs each)."""
+MAX_PAPER_K = 50
+"""Largest --max-aircraft-to-gap (the paper's study stops at 8)."""
+PAPER_FILES = ("savings.csv", "continuing_flow.csv", "report.md")
 
 
 def _spacings(text: str) -> tuple[float, ...]:
@@ -30,8 +36,17 @@ def _spacings(text: str) -> tuple[float, ...]:
         raise ArsimUserError(
             f"must be numbers separated by commas, got {text!r}", field="--spacings"
         ) from None
-    if not values or any(not v > 0 for v in values):
+    if not values:
         raise ArsimUserError(f"must be positive seconds, got {text!r}", field="--spacings")
+    if len(values) > MAX_SPACINGS:
+        raise ArsimUserError(
+            f"at most {MAX_SPACINGS} spacings, got {len(values)}", field="--spacings"
+        )
+    for value in values:
+        check_range(value, 1.0, MAX_SPACING_S, "--spacings", "s")
+    twice = sorted({v for v in values if values.count(v) > 1})
+    if twice:
+        raise ArsimUserError(f"gives {twice[0]:g} s more than once", field="--spacings")
     return values
 
 
@@ -55,6 +70,9 @@ def paper(
         int, typer.Option(help="Processes to run cases on (default: 0, all cores).")
     ] = 0,
     go_around: options.GoAround = "performance",
+    force: Annotated[
+        bool, typer.Option(help="Write into DIR even if another command's files are there.")
+    ] = False,
 ) -> None:
     """Conventional against ARS at Málaga RWY 13 for every Ts and k: table, figures, report."""
     import pandas as pd
@@ -62,6 +80,7 @@ def paper(
     from arsim.experiments.continuing import ContinuingFlow, run_continuing
     from arsim.experiments.paper import EXAMPLE, Example, PaperStudy, run_study
     from arsim.experiments.report import claims, report
+    from arsim.outputs import check_output_dir, is_paper_output
     from arsim.performance import load_performance
     from arsim.plots import paper as figures
     from arsim.plots.maneuver import maneuver_figure
@@ -69,20 +88,19 @@ def paper(
 
     ts = _spacings(spacings)
     options.check_go_around(go_around)
-    if max_aircraft_to_gap < 1:
-        raise ArsimUserError(
-            f"must be 1 or more, got {max_aircraft_to_gap}", field="--max-aircraft-to-gap"
-        )
+    check_range(max_aircraft_to_gap, 1, MAX_PAPER_K, "--max-aircraft-to-gap", integer=True)
     if jobs < 0:
         raise ArsimUserError(f"must be 0 (all cores) or more, got {jobs}", field="--jobs")
-    if out.exists() and not out.is_dir():
-        raise ArsimUserError(f"{out} exists and is not a directory", field="--out")
+    err = Console(stderr=True)
+    if jobs > max_jobs():
+        err.print(f"note: --jobs {jobs} capped at {max_jobs()}, this machine's cores")
+    jobs = min(jobs, max_jobs()) or max_jobs()
+    check_output_dir(out, "--out", writes=PAPER_FILES, owner=is_paper_output, force=force)
     models = _models(performance)
     if bada_dir is not None and "bada3" not in models:
         raise ArsimUserError("is for BADA 3 files; OpenAP needs none", field="--bada-dir")
     for model in models:  # a bad model, aircraft or directory fails here, at once
         load_performance(model, aircraft, bada_dir if model == "bada3" else None)
-    err = Console(stderr=True)
     results = {}
     start = time.perf_counter()
     for model in models:
@@ -98,7 +116,7 @@ def paper(
             task = bar.add_task("runs", total=len(ts) * (max_aircraft_to_gap + 1))
             table, example = run_study(
                 study,
-                jobs=jobs or os.cpu_count() or 1,
+                jobs=jobs,
                 progress=_updater(bar, task),
             )
         results[model] = (study, table.assign(performance=model), example)
@@ -111,7 +129,7 @@ def paper(
             spacings=ts, aircraft=aircraft, performance=models[0],
             bada_dir=bada_dir if models[0] == "bada3" else None, go_around=go_around,
         ),
-        jobs=jobs or os.cpu_count() or 1,
+        jobs=jobs,
     )  # fmt: skip
     wall = time.perf_counter() - start
     others = {m: results[m][1] for m in models[1:]}

@@ -16,15 +16,18 @@ def report(
     output: Annotated[
         Path | None, typer.Option("--output", "-o", help="HTML file (default: DIR/report.html).")
     ] = None,
+    force: Annotated[bool, typer.Option(help="Overwrite an existing file.")] = False,
 ) -> None:
     """Write an HTML page (offline, interactive plots) of what arsim paper or simulate wrote."""
+    from arsim.outputs import check_output_file
     from arsim.reports.html import build_report
 
     if not directory.is_dir():
         raise ArsimUserError(f"{directory} is not a directory", field="DIR")
-    out = output if output is not None else directory / "report.html"
-    if not out.parent.is_dir():
-        raise ArsimUserError(f"{out.parent} is not a directory", field="--output")
+    own = directory / "report.html"
+    out = output if output is not None else own
+    inputs = [p for p in directory.iterdir() if p.is_file() and p != own]
+    check_output_file(out, "--output", force=force, own=own, inputs=inputs)
     page = build_report(directory)
     atomic_write_bytes(out, page.encode())
     typer.echo(f"wrote {out}")

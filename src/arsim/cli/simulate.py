@@ -73,8 +73,13 @@ def simulate(
         ),
     ] = "gap",
     plot: Annotated[bool, typer.Option(help="Also draw DIR/maneuver.png (top view).")] = False,
+    force: Annotated[
+        bool, typer.Option(help="Replace files in DIR that another command wrote.")
+    ] = False,
 ) -> None:
     """Fly the arrival flow with one missed approach; write the 1 Hz records and a summary."""
+    from arsim.outputs import check_output_dir, is_simulate_output
+    from arsim.rundir import RUN_FILES
     from arsim.sim import Scenario, Simulation, SimulationError, write_outputs
     from arsim.sim.scenario import MissedApproachName
 
@@ -82,8 +87,9 @@ def simulate(
         raise ArsimUserError(
             f"must be conventional, ars or none, got {missed_approach!r}", field="--missed-approach"
         )
-    if out.exists() and not out.is_dir():
-        raise ArsimUserError(f"{out} exists and is not a directory", field="--out")
+    check_output_dir(
+        out, "--out", writes=(*RUN_FILES, "maneuver.png"), owner=is_simulate_output, force=force
+    )
     policy_name: MissedApproachName = missed_approach  # type: ignore[assignment]
     scenario = Scenario(
         procedure=procedure,

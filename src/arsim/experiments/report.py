@@ -12,6 +12,7 @@ from arsim.atc.decision import CODES
 from arsim.experiments import continuing as continuing_flow
 from arsim.experiments import go_around
 from arsim.experiments.paper import EXAMPLE, Example, PaperStudy
+from arsim.outputs import PAPER_REPORT_TITLE
 from arsim.units import FT, KT, NM
 
 PAPER_FUEL_SAVING = (0.55, 0.90)
@@ -165,7 +166,7 @@ def report(
     c = perf.coefficients
     ars = study.ars
     lines = [
-        "# arsim: the paper's study",
+        PAPER_REPORT_TITLE,
         "",
         "Carmona et al., *Fuel savings through missed approach maneuvers based on aircraft "
         "reinjection*: conventional missed approach against the Aircraft Reinjection System "

@@ -20,6 +20,8 @@ from arsim.exports.geojson import to_geojson, to_geojson_text
 from arsim.exports.kml import to_kml
 from arsim.exports.run import SimulationRun, load_run
 from arsim.exports.tables import to_csv_bytes, to_parquet_bytes
+from arsim.outputs import check_output_file
+from arsim.rundir import RUN_FILES
 
 FORMATS: dict[str, str] = {
     "kml": "trajectories.kml",
@@ -52,18 +54,25 @@ def check_format(fmt: str) -> str:
     return key
 
 
-def output_path(directory: Path, fmt: str, out: Path | None = None) -> Path:
-    """Where the export goes: ``out``, or the format's default name in ``directory``."""
-    path = Path(directory) / FORMATS[check_format(fmt)] if out is None else Path(out)
-    if path.is_dir():
-        raise ArsimUserError(f"{path} is a directory; give a file name", field="--output")
-    if not path.parent.is_dir():
-        raise ArsimUserError(f"directory {path.parent} does not exist", field="--output")
-    return path
+def output_path(directory: Path, fmt: str, out: Path | None = None, *, force: bool = False) -> Path:
+    """Where the export goes: ``out``, or the format's default name in ``directory``.
+
+    The default file is the export's own (it may be replaced); any other existing file
+    needs ``force``, and the run's own files are never replaced.
+    """
+    own = Path(directory) / FORMATS[check_format(fmt)]
+    path = own if out is None else Path(out)
+    inputs = [Path(directory) / name for name in RUN_FILES]
+    return check_output_file(path, "--output", force=force, own=own, inputs=inputs)
 
 
 def export(
-    directory: str | Path, fmt: str, out: str | Path | None = None, *, extrude: bool = False
+    directory: str | Path,
+    fmt: str,
+    out: str | Path | None = None,
+    *,
+    extrude: bool = False,
+    force: bool = False,
 ) -> Path:
     """Export the simulate directory ``directory`` as ``fmt``; return the file written.
 
@@ -73,7 +82,7 @@ def export(
     directory = Path(directory)
     check_format(fmt)
     run = load_run(directory)
-    path = output_path(directory, fmt, None if out is None else Path(out))
+    path = output_path(directory, fmt, None if out is None else Path(out), force=force)
     return atomic_write_bytes(path, render(run, fmt, extrude=extrude))
 
 

@@ -53,8 +53,9 @@ import numpy as np
 from arsim.airspace import Waypoint
 from arsim.airspace.frame import LocalFrame
 from arsim.atmosphere import P0, RHO0, density, pressure
-from arsim.exports.run import GHOST_ID, SimulationRun
+from arsim.exports.run import SimulationRun
 from arsim.paths import ReferenceTrajectory
+from arsim.rundir import GHOST_ID
 from arsim.units import FT, KT
 
 

@@ -7,7 +7,6 @@ study's tables and figures but no trajectories, and :func:`load_run` says so in 
 
 from __future__ import annotations
 
-import json
 import math
 import re
 from dataclasses import dataclass
@@ -18,16 +17,8 @@ import pandas as pd
 
 from arsim.airspace import Procedure, Waypoint, load_procedure
 from arsim.errors import ArsimUserError
+from arsim.rundir import SUMMARY, TRAJECTORIES, check_trajectories, read_summary
 
-SUMMARY = "summary.json"
-TRAJECTORIES = "trajectories.parquet"
-GHOST_ID = -1
-"""Aircraft id of the ARS ghost in ``trajectories.parquet``."""
-
-REQUIRED_COLUMNS = (
-    *("aircraft", "t_s", "x_m", "y_m", "lat", "lon", "alt_m"),
-    *("heading_deg", "tas_mps", "phase", "ghost"),
-)
 _PAPER_FILES = ("savings.csv", "report.md")
 
 
@@ -177,35 +168,17 @@ def load_run(directory: Path) -> SimulationRun:
             f"not an arsim simulate output directory: no {' and no '.join(missing)}",
             source=where,
         )
-    summary = _read_summary(summary_path)
+    summary = read_summary(summary_path)
     try:
         table = pd.read_parquet(table_path)
     except Exception as exc:  # pyarrow raises several types for a damaged file
         raise ArsimUserError(
             f"cannot be read as Parquet: {_first_line(exc)}", source=str(table_path)
         ) from None
-    absent = [c for c in REQUIRED_COLUMNS if c not in table.columns]
-    if absent:
-        raise ArsimUserError(f"missing column(s) {', '.join(absent)}", source=str(table_path))
+    check_trajectories(table, table_path)
     table = table.sort_values(["aircraft", "t_s"], kind="stable").reset_index(drop=True)
     procedure = load_procedure(summary["procedure"])
     return SimulationRun(directory, summary, table, procedure)
-
-
-def _read_summary(path: Path) -> dict[str, Any]:
-    """The JSON summary of a run, with the keys every export needs."""
-    try:
-        summary = json.loads(path.read_text())
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise ArsimUserError(f"cannot be read: {_first_line(exc)}", source=str(path)) from None
-    if not isinstance(summary, dict):
-        raise ArsimUserError("is not a JSON object", source=str(path))
-    for key in ("procedure", "missed_approach", "entry_times_s"):
-        if key not in summary:
-            raise ArsimUserError(
-                "missing (not written by arsim simulate?)", source=str(path), field=key
-            )
-    return summary
 
 
 def _first_line(exc: BaseException) -> str:

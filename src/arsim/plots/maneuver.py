@@ -13,8 +13,9 @@ from typing import Any
 import pandas as pd
 
 from arsim.atomic import atomic_write
+from arsim.rundir import GHOST_ID
 from arsim.sim.engine import SimulationResult
-from arsim.sim.summary import GHOST_ID, trajectories
+from arsim.sim.summary import trajectories
 
 FORMATS = {".png": "png", ".pdf": "pdf", ".svg": "svg"}
 

@@ -16,7 +16,8 @@ from typing import Any
 import pandas as pd
 
 from arsim.errors import ArsimUserError
-from arsim.exports.run import GHOST_ID, SimulationRun, load_run
+from arsim.exports.run import SimulationRun, load_run
+from arsim.rundir import GHOST_ID
 
 COLORS = {"conventional": "#d62728", "ars": "#1f77b4"}
 
@@ -173,6 +174,38 @@ def savings_figures(table: pd.DataFrame) -> list[Any]:
     return figs
 
 
+SAVINGS_READ = {
+    "spacing_s": "number", "aircraft_to_gap": "number", "ars_feasible": "bool",
+    "time_saving": "number", "fuel_saving": "number",
+}  # fmt: skip
+"""The columns of ``arsim paper``'s savings.csv the page reads, and their kinds."""
+
+
+def read_savings(path: Path) -> pd.DataFrame:
+    """savings.csv as ``arsim paper`` wrote it; an empty, foreign or damaged table is one line."""
+    try:
+        table = pd.read_csv(path)
+    except (pd.errors.EmptyDataError, pd.errors.ParserError, UnicodeDecodeError) as exc:
+        reason = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise ArsimUserError(f"cannot be read as a table: {reason}", source=str(path)) from None
+    absent = [c for c in SAVINGS_READ if c not in table.columns]
+    if absent:
+        raise ArsimUserError(
+            f"lacks column(s) {', '.join(absent)}: not written by arsim paper", source=str(path)
+        )
+    if table.empty:
+        raise ArsimUserError("has no rows", source=str(path))
+    for column, kind in SAVINGS_READ.items():
+        values = table[column]
+        if kind == "bool":
+            ok = values.isin([True, False]).all()
+        else:
+            ok = pd.api.types.is_numeric_dtype(values)
+        if not ok:
+            raise ArsimUserError(f"must hold {kind}s", source=str(path), field=column)
+    return table
+
+
 def build_report(directory: Path) -> str:
     """The HTML page of an ``arsim paper`` or ``arsim simulate`` output directory."""
     directory = Path(directory)
@@ -186,7 +219,7 @@ def build_report(directory: Path) -> str:
             for n in ("conventional", "ars")
             if (directory / f"example-{n}").is_dir()
         ]
-        table = pd.read_csv(table_path)
+        table = read_savings(table_path)
         sections += [_div(f, f"savings-{i}") for i, f in enumerate(savings_figures(table))]
         image = directory / "instant_comparison.png"
         if image.is_file():

@@ -2,11 +2,19 @@
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Literal
 
+from arsim.bounds import (
+    ISA_OFFSET_K,
+    MAX_AIRCRAFT_TO_GAP,
+    MAX_SPACING_S,
+    MAX_STEPS,
+    MAX_T1_S,
+    MIN_DT_S,
+    check_range,
+)
 from arsim.errors import InputRangeError
 
 MissedApproachName = Literal["conventional", "ars", "none"]
@@ -19,6 +27,9 @@ MAX_FLOW_AIRCRAFT = 2000
 
 MAX_FLOW_SPAN_S = 48 * 3600.0
 """Longest a flow may take to enter, s (2 (N - 1) Ts at most, gaps included)."""
+
+SIMULATED_MARGIN_S = 6 * 3600.0
+"""Time allowed after the last entry for the flow to land, s (see ``simulated_bound_s``)."""
 
 
 @dataclass(frozen=True)
@@ -73,18 +84,18 @@ class Scenario:
     which gives way (``priority``: each follower delayed to keep Ts)."""
 
     def __post_init__(self) -> None:
-        if not (self.spacing_s > 0 and math.isfinite(self.spacing_s)):
-            raise InputRangeError(f"must be positive, got {self.spacing_s:g}", field="--spacing-s")
-        if self.aircraft_to_gap < 0:
-            raise InputRangeError(
-                f"must be 0 or more, got {self.aircraft_to_gap}", field="--aircraft-to-gap"
-            )
-        if not (self.dt_s > 0 and self.dt_s <= 1.0 and math.isfinite(self.dt_s)):
-            raise InputRangeError(f"must be in (0, 1] s, got {self.dt_s:g}", field="--dt-s")
+        check_range(self.spacing_s, 1.0, MAX_SPACING_S, "--spacing-s", "s")
+        check_range(self.aircraft_to_gap, 0, MAX_AIRCRAFT_TO_GAP, "--aircraft-to-gap", integer=True)
+        check_range(self.dt_s, MIN_DT_S, 1.0, "--dt-s", "s")
         if abs(round(1.0 / self.dt_s) * self.dt_s - 1.0) > 1e-9:
             raise InputRangeError(
                 f"must divide 1 s (records are at 1 Hz), got {self.dt_s:g}", field="--dt-s"
             )
+        check_range(self.t1_s, 0.0, MAX_T1_S, "--t1-s", "s")
+        check_range(self.delta_temp_k, -ISA_OFFSET_K, ISA_OFFSET_K, "delta_temp_k", "K")
+        check_range(self.spacing_jitter_s, 0.0, MAX_SPACING_S, "spacing_jitter_s", "s")
+        if self.mass_kg is not None:
+            check_range(self.mass_kg, 1.0, 1e6, "--mass-kg", "kg")
         if self.missed_approach not in ("conventional", "ars", "none"):
             raise InputRangeError(
                 f"must be conventional, ars or none, got {self.missed_approach!r}",
@@ -102,12 +113,6 @@ class Scenario:
             )
         if self.missed_index < 0 or self.after_gap < 1:
             raise InputRangeError("needs missed_index >= 0 and after_gap >= 1", field="scenario")
-        if not (self.spacing_jitter_s >= 0 and math.isfinite(self.spacing_jitter_s)):
-            raise InputRangeError(
-                f"must be 0 or more, got {self.spacing_jitter_s:g}", field="spacing_jitter_s"
-            )
-        if not self.t1_s >= 0:
-            raise InputRangeError(f"must be 0 or more, got {self.t1_s:g}", field="--t1-s")
         if self.flow_aircraft is not None and not (
             self.missed_index + 2 <= self.flow_aircraft <= MAX_FLOW_AIRCRAFT
         ):
@@ -131,6 +136,19 @@ class Scenario:
             raise InputRangeError(
                 f"must be gap or priority, got {self.resequence!r}", field="--resequence"
             )
+        steps = self.simulated_bound_s / self.dt_s
+        if steps > MAX_STEPS:
+            raise InputRangeError(
+                f"{self.simulated_bound_s / 3600:.0f} h at {self.dt_s:g} s would be "
+                f"{steps:.3g} steps; at most {MAX_STEPS:.3g}",
+                field="--dt-s",
+            )
+
+    @property
+    def simulated_bound_s(self) -> float:
+        """Longest the run may simulate, s: the flow's entry span and 6 h for the last one
+        to fly its approach, a conventional missed approach and a resequencing delay."""
+        return 2.0 * (self.n_aircraft - 1) * self.spacing_s + SIMULATED_MARGIN_S
 
     @property
     def n_aircraft(self) -> int:

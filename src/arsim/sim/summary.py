@@ -13,10 +13,8 @@ import pandas as pd
 from arsim.atc import SeparationMinima, check_separation
 from arsim.atomic import atomic_write, atomic_write_bytes
 from arsim.performance import co2_from_fuel
+from arsim.rundir import GHOST_ID, SUMMARY, TRAJECTORIES
 from arsim.sim.engine import PHASE_NAMES, SimulationResult
-
-GHOST_ID = -1
-"""Aircraft id of the ARS ghost in the records (it is not an aircraft of the flow)."""
 
 
 def trajectories(result: SimulationResult) -> pd.DataFrame:
@@ -145,9 +143,9 @@ def write_outputs(result: SimulationResult, out_dir: Path) -> dict[str, Any]:
     df = trajectories(result)
     summary = summarize(result, df)
     out_dir.mkdir(parents=True, exist_ok=True)
-    atomic_write(out_dir / "trajectories.parquet", lambda fh: df.to_parquet(fh, index=False))
+    atomic_write(out_dir / TRAJECTORIES, lambda fh: df.to_parquet(fh, index=False))
     text = json.dumps(_finite(summary), indent=2, allow_nan=False) + "\n"
-    atomic_write_bytes(out_dir / "summary.json", text.encode())
+    atomic_write_bytes(out_dir / SUMMARY, text.encode())
     return summary
 
 

@@ -1,0 +1,135 @@
+"""The run directory ``arsim simulate --out DIR`` writes: its file names and its schema.
+
+One owner for the format: the simulation writes ``summary.json`` and
+``trajectories.parquet`` under these names, exports and reports read them back through
+:func:`read_summary` and :func:`check_trajectories`, which validate what they read and
+name the file and the field of anything damaged or foreign.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+from typing import Annotated, Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
+
+from arsim.bounds import MAX_INPUT_FILE_BYTES
+from arsim.errors import ArsimUserError
+
+SUMMARY = "summary.json"
+TRAJECTORIES = "trajectories.parquet"
+RUN_FILES = (TRAJECTORIES, SUMMARY)
+GHOST_ID = -1
+"""Aircraft id of the ARS ghost in the records (it is not an aircraft of the flow)."""
+
+REQUIRED_COLUMNS = (
+    *("aircraft", "t_s", "x_m", "y_m", "lat", "lon", "alt_m"),
+    *("heading_deg", "tas_mps", "phase", "ghost"),
+)
+FINITE_COLUMNS = ("t_s", "x_m", "y_m", "lat", "lon", "alt_m", "heading_deg", "tas_mps")
+"""Columns every record fills with a finite number (the ghost's thrust and fuel are empty)."""
+
+Finite = Annotated[float, Field(allow_inf_nan=False)]
+Policy = Literal["conventional", "ars", "none"]
+
+
+class _Model(BaseModel):
+    model_config = ConfigDict(extra="allow", strict=False)
+
+
+class WaypointRecord(_Model):
+    name: str
+    x_m: Finite
+    y_m: Finite
+    alt_m: Finite
+    speed_mps: Finite = Field(gt=0)
+    course_deg: Finite | None = None
+
+
+class JoinPoint(_Model):
+    name: str
+
+
+class Reinjection(_Model):
+    waypoints: list[WaypointRecord] = []
+    reinjection_point: JoinPoint | None = None
+    predicted_arrival_s: Finite | None = None
+
+
+class RunSummary(_Model):
+    """The fields of summary.json that are read back (the file holds more)."""
+
+    procedure: str = Field(min_length=1)
+    missed_approach: Policy
+    missed_approach_flown: Policy | None = None
+    missed_aircraft: int | None = Field(None, ge=0)
+    entry_times_s: list[Finite]
+    aircraft_type: str = "A320"
+    spacing_s: Finite | None = Field(None, gt=0)
+    aircraft_to_gap: int | None = Field(None, ge=0)
+    landed: dict[str, Finite | None] = {}
+    missed_approach_at_s: Finite | None = None
+    mapt_to_mapt_s: Finite | None = None
+    mapt_to_mapt_fuel_kg: Finite | None = None
+    clearance: list[str] = []
+    clearance_waypoints: list[WaypointRecord] | None = None
+    reinjection: Reinjection | None = None
+
+
+def read_summary(path: Path) -> dict[str, Any]:
+    """The summary.json at ``path``, validated by :class:`RunSummary`; one line if not."""
+    from arsim.specfile import first_error
+
+    where = str(path)
+    try:
+        if path.stat().st_size > MAX_INPUT_FILE_BYTES:
+            raise ArsimUserError(
+                f"is larger than {MAX_INPUT_FILE_BYTES // 2**20} MiB: not a run summary",
+                source=where,
+            )
+        summary = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, ValueError) as exc:
+        reason = getattr(exc, "strerror", None) or str(exc).splitlines()[0]
+        raise ArsimUserError(f"cannot be read as JSON: {reason}", source=where) from None
+    if not isinstance(summary, dict):
+        raise ArsimUserError("is not a JSON object (not written by arsim simulate?)", source=where)
+    try:
+        RunSummary.model_validate(summary)
+    except ValidationError as exc:
+        field, reason = first_error(exc, RunSummary)
+        raise ArsimUserError(reason, source=where, field=field) from None
+    return summary
+
+
+def check_trajectories(table: Any, path: Path) -> None:
+    """The records table has the columns exports need, each filled with finite numbers."""
+    import numpy as np
+
+    absent = [c for c in REQUIRED_COLUMNS if c not in table.columns]
+    if absent:
+        raise ArsimUserError(f"missing column(s) {', '.join(absent)}", source=str(path))
+    for column in FINITE_COLUMNS:
+        try:
+            values = np.asarray(table[column], dtype=float)
+        except (TypeError, ValueError):
+            raise ArsimUserError("is not numeric", source=str(path), field=column) from None
+        bad = ~np.isfinite(values)
+        if bad.any():
+            i = int(np.flatnonzero(bad)[0])
+            row = table.iloc[i]
+            raise ArsimUserError(
+                f"{int(bad.sum())} value(s) are not finite numbers (first: aircraft "
+                f"{row['aircraft']} at t = {_num(row['t_s'])} s)",
+                source=str(path),
+                field=column,
+            )
+
+
+def _num(value: Any) -> str:
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        return repr(value)
+    return f"{number:g}" if math.isfinite(number) else str(number)

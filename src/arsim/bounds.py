@@ -67,3 +67,10 @@ def _fmt(value: float) -> str:
     if isinstance(value, int) and abs(value) < 10**12:
         return str(value)
     return f"{value:.6g}"
+
+
+MAX_MISSED_INDEX = 1000
+"""Most aircraft landing before the aborting one (a sweep's ``missed_index``)."""
+
+MAX_AFTER_GAP = 1000
+"""Most aircraft of the flow behind the gap (a sweep's ``after_gap``)."""

@@ -42,6 +42,19 @@ def _construct_mapping(loader: yaml.SafeLoader, node: yaml.MappingNode) -> dict[
 
 _UniqueKeyLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_mapping)
 
+
+def _construct_int(loader: yaml.SafeLoader, node: yaml.ScalarNode) -> int:
+    """YAML's int, but a number Python refuses to read (over 4300 digits) is a YAML error."""
+    try:
+        return int(loader.construct_yaml_int(node))
+    except ValueError:
+        raise yaml.constructor.ConstructorError(
+            None, None, f"integer of {len(str(node.value))} digits is too long", node.start_mark
+        ) from None
+
+
+_UniqueKeyLoader.add_constructor("tag:yaml.org,2002:int", _construct_int)
+
 _YAML12_FLOAT = re.compile(r"^[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)?$")
 """The float of the YAML 1.2 core schema; tried after YAML 1.1's int, so 12 stays an int."""
 
@@ -99,9 +112,10 @@ def _check_regular(
         )  # fmt: skip
         raise error(f"is {what}, not {kind} (only regular files are read)", source=source)
     if info.st_size > limit:
-        size = info.st_size / 2**20
         raise error(
-            f"is {size:.1f} MiB, too large for {kind} (at most {limit // 2**20} MiB)", source=source
+            f"is {info.st_size} bytes, too large for {kind} (at most {limit // 2**20} MiB, "
+            f"{limit} bytes)",
+            source=source,
         )
 
 
@@ -178,8 +192,19 @@ def _reason(error: Any, loc: tuple[int | str, ...], root: type[BaseModel]) -> st
     message = message[:1].lower() + message[1:]
     value = error.get("input")
     if kind != "value_error" and isinstance(value, int | float | str | bool):
-        message += f", got {value!r}"
+        message += f", got {_short(value)}"
     return message
+
+
+def _short(value: float | str | bool) -> str:
+    """repr of a value, short enough for one line (no 400-digit integer, no page of text)."""
+    if isinstance(value, int) and not isinstance(value, bool) and abs(value) >= 10**12:
+        try:
+            return f"{float(value):.6g}"
+        except OverflowError:
+            return f"an integer of {len(str(abs(value)))} digits"
+    text = repr(value)
+    return text if len(text) <= 80 else text[:77] + "..."
 
 
 def _allowed_fields(loc: tuple[int | str, ...], root: type[BaseModel]) -> list[str]:

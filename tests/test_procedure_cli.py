@@ -37,11 +37,11 @@ BAD_FILES = {
     ),
     "negative_speed": (
         edited(TOLSU, TOLSU.replace("123.47", "-5.0")),
-        ["waypoints[1].speed_mps", "greater than 0", "-5.0", "TOLSU"],
+        ["waypoints[1].speed_mps", "greater than or equal to 20", "-5.0", "TOLSU"],
     ),
     "zero_speed": (
         edited(TOLSU, TOLSU.replace("123.47", "0")),
-        ["waypoints[1].speed_mps", "greater than 0"],
+        ["waypoints[1].speed_mps", "greater than or equal to 20"],
     ),
     "altitude_below_runway": (
         edited(TOLSU, TOLSU.replace("2133.60", "10.0")),

@@ -2,7 +2,9 @@
 
 Built from a validated procedure file (:mod:`arsim.airspace.procedure_file`) and checked
 for what a schema cannot see: names that must exist, be unique or end the approach,
-altitudes below the runway, a decision height above the final approach fix. All
+altitudes below the runway, a decision height above the final approach fix, and the
+geometry it needs to be flown (:mod:`arsim.airspace.flyable`: turns, leg lengths
+against turn radii, gradients, order along the runway). All
 quantities are SI in the local frame (x east, y north, z altitude MSL, m; speeds m/s;
 courses and tracks in radians clockwise from north).
 
@@ -28,6 +30,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from types import MappingProxyType
 
+from arsim.airspace import flyable
 from arsim.airspace.frame import GeoPoint, LocalFrame
 from arsim.airspace.holding import Holding, holding_turn_radius
 from arsim.airspace.procedure_file import (
@@ -95,9 +98,10 @@ class Procedure:
         self.source = source
         self.frame = LocalFrame(spec.origin.lat_deg, spec.origin.lon_deg, spec.origin.projection)
         _check_names(spec, source)
-        self.waypoints: Mapping[str, Waypoint] = MappingProxyType(
-            {w.name: _waypoint(w, self.frame) for w in spec.waypoints}
-        )
+        flyable.check_geodetic_distances(spec, source)
+        points = [_waypoint(w, self.frame) for w in spec.waypoints]
+        flyable.check_local_offsets(spec, points, source)
+        self.waypoints: Mapping[str, Waypoint] = MappingProxyType({w.name: w for w in points})
         self._approach = tuple(self.waypoints[n] for n in spec.approach)
         self.runway = self._runway(spec)
         _check_altitudes(spec, self.runway.elevation, source)
@@ -106,6 +110,7 @@ class Procedure:
         self.in_trail_from = self.waypoints[spec.in_trail_from or spec.approach[-2]]
         """Approach fix from which arrivals are sequenced in trail by time (default the FAP)."""
         self.missed_approach = self._missed_approach(spec, source)
+        flyable.check_flyable(self, spec)
 
     # --- the sequences ------------------------------------------------------------------
 

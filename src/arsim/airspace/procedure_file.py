@@ -3,6 +3,10 @@
 Units in the file are those of the frame: metres, metres per second, degrees, seconds;
 each field name carries its unit (``z_m``, ``speed_mps``, ``inbound_course_deg``).
 ``arsim procedure export lemg-rwy13 -o my.yaml`` writes a commented example.
+
+Every number has a physical range, checked here with the field named (the constants
+below say why); what needs several fields (turns, gradients, order along the runway) is
+checked once the procedure is built (:mod:`arsim.airspace.flyable`).
 """
 
 from __future__ import annotations
@@ -16,6 +20,48 @@ from arsim import specfile
 from arsim.errors import ArsimUserError
 
 NAME_PATTERN = r"^[A-Za-z0-9_-]{1,24}$"
+
+MIN_SPEED_MPS = 20.0
+"""Slowest waypoint speed, m/s (39 kt): below any aircraft's approach speed (a Cessna 172
+approaches at 60-70 kt, 31-36 m/s), and the far runway end's speed is the end of the
+landing roll (25.72 m/s at Malaga)."""
+
+MAX_SPEED_MPS = 180.0
+"""Fastest waypoint speed, m/s (350 kt): above the 250 kt below FL100 and every ICAO
+holding speed limit (at most 265 kt, 136 m/s), let alone an approach speed."""
+
+MIN_ALTITUDE_M = -500.0
+"""Lowest altitude MSL, m: below the lowest runway on Earth (Bar Yehuda, Dead Sea, -378 m)."""
+
+MAX_ALTITUDE_M = 15_000.0
+"""Highest altitude MSL, m (49,200 ft): above any approach, holding or missed approach
+and the ceiling of airliners (FL410-FL450)."""
+
+MAX_OFFSET_M = 300_000.0
+"""Largest east or north distance of a point from the frame origin, m (162 NM): an
+approach from its entry fix to the runway spans well under that (Malaga: 66 km)."""
+
+MAX_ORIGIN_LAT_DEG = 70.0
+"""Largest |latitude| of the frame origin, degrees (Tromso, 69.7 N, is within): near the
+poles both frames' north degenerates. Position error of the frame, as a fraction of the
+distance d from the origin (against the geodesic distance and azimuth): topocentric at
+most 0.04 % for d <= 300 km at any latitude; flat-earth about 0.9 % tan|lat0| d/100 km
+(0.7 % at 100 km from Malaga, 2.1 % at 300 km; 7.8 % at 300 km at 70 deg): for
+procedures reaching far from the origin, use topocentric."""
+
+MAX_WAYPOINTS = 200
+"""Most waypoints in a file (an approach has a dozen)."""
+
+MAX_HOLDING_LEG_S = 600.0
+"""Longest holding leg, s: ICAO legs are 1 min (1.5 min above 14,000 ft); 10 min is more
+than any published hold."""
+
+MIN_HOLDING_LEG_S = 10.0
+"""Shortest holding leg, s (a racetrack shorter than that is a circle)."""
+
+Speed = Field(ge=MIN_SPEED_MPS, le=MAX_SPEED_MPS)
+Altitude = Field(ge=MIN_ALTITUDE_M, le=MAX_ALTITUDE_M)
+Offset = Field(None, ge=-MAX_OFFSET_M, le=MAX_OFFSET_M)
 
 
 class ProcedureFileError(ArsimUserError):
@@ -32,21 +78,25 @@ Name = Field(pattern=NAME_PATTERN)
 class OriginSpec(_Spec):
     """Geodetic origin of the local frame and the mapping to it (see arsim.airspace.frame)."""
 
-    lat_deg: float = Field(gt=-90, lt=90)
+    lat_deg: float = Field(ge=-MAX_ORIGIN_LAT_DEG, le=MAX_ORIGIN_LAT_DEG)
     lon_deg: float = Field(ge=-180, le=180)
     projection: Literal["topocentric", "flat-earth"] = "topocentric"
 
 
 class WaypointSpec(_Spec):
-    """A named fix: x_m/y_m in the local frame or lat_deg/lon_deg, altitude and speed."""
+    """A named fix: x_m/y_m in the local frame or lat_deg/lon_deg, altitude and speed.
+
+    x_m and y_m within MAX_OFFSET_M of the origin; a lat_deg/lon_deg position must map
+    there too (checked when the procedure is built, where the origin is known).
+    """
 
     name: str = Name
-    x_m: float | None = None
-    y_m: float | None = None
+    x_m: float | None = Offset
+    y_m: float | None = Offset
     lat_deg: float | None = Field(None, gt=-90, lt=90)
     lon_deg: float | None = Field(None, ge=-180, le=180)
-    z_m: float
-    speed_mps: float = Field(gt=0)
+    z_m: float = Altitude
+    speed_mps: float = Speed
 
     @model_validator(mode="after")
     def _one_position(self) -> WaypointSpec:
@@ -74,9 +124,9 @@ class ClimbOutSpec(_Spec):
     """End of the straight climb on the runway track after the missed approach point."""
 
     name: str = Name
-    distance_m: float = Field(gt=0)
-    z_m: float
-    speed_mps: float = Field(gt=0)
+    distance_m: float = Field(gt=0, le=MAX_OFFSET_M)
+    z_m: float = Altitude
+    speed_mps: float = Speed
 
 
 class HoldingSpec(_Spec):
@@ -85,10 +135,10 @@ class HoldingSpec(_Spec):
     fix: str
     inbound_course_deg: float = Field(ge=0, lt=360)
     turn: Literal["right", "left"] = "right"
-    leg_time_s: float = Field(60.0, gt=0)
+    leg_time_s: float = Field(60.0, ge=MIN_HOLDING_LEG_S, le=MAX_HOLDING_LEG_S)
     turns: int = Field(1, ge=0, le=20)
-    speed_mps: float | None = Field(None, gt=0)
-    z_m: float | None = None
+    speed_mps: float | None = Field(None, ge=MIN_SPEED_MPS, le=MAX_SPEED_MPS)
+    z_m: float | None = Field(None, ge=MIN_ALTITUDE_M, le=MAX_ALTITUDE_M)
     bank_deg: float = Field(25.0, gt=0, lt=60)
     turn_rate_deg_s: float = Field(3.0, gt=0, le=10)
 
@@ -110,9 +160,9 @@ class ProcedureSpec(_Spec):
     name: str = Field(min_length=1, max_length=64)
     description: str = ""
     origin: OriginSpec
-    waypoints: list[WaypointSpec] = Field(min_length=2)
+    waypoints: list[WaypointSpec] = Field(min_length=2, max_length=MAX_WAYPOINTS)
     runway: RunwaySpec
-    approach: list[str] = Field(min_length=2)
+    approach: list[str] = Field(min_length=2, max_length=MAX_WAYPOINTS)
     entry: str | None = None
     iaf: str | None = None
     in_trail_from: str | None = None

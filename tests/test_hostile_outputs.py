@@ -158,6 +158,14 @@ def test_non_finite_positions_are_refused_not_exported(
                            words=("trajectories.parquet", column))  # fmt: skip
 
 
+def test_a_run_without_records_is_not_exported_as_empty_files(work: Path) -> None:
+    path = work / "runs/ok/trajectories.parquet"
+    pd.read_parquet(path).iloc[:0].to_parquet(path)
+    for fmt in ("kml", "csv"):
+        _refused_and_unchanged(work, "export", "runs/ok", "-f", fmt, "-o", f"a.{fmt}",
+                               words=("no records",))  # fmt: skip
+
+
 def test_a_truncated_trajectories_file_is_one_line(work: Path) -> None:
     path = work / "runs/ok/trajectories.parquet"
     path.write_bytes(path.read_bytes()[:1000])

@@ -110,6 +110,8 @@ def check_trajectories(table: Any, path: Path) -> None:
     absent = [c for c in REQUIRED_COLUMNS if c not in table.columns]
     if absent:
         raise ArsimUserError(f"missing column(s) {', '.join(absent)}", source=str(path))
+    if len(table) == 0:
+        raise ArsimUserError("holds no records: nothing to export", source=str(path))
     for column in FINITE_COLUMNS:
         try:
             values = np.asarray(table[column], dtype=float)

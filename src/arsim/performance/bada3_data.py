@@ -4,18 +4,30 @@ Two sources: the BADA 3 demo release that pyBADA ships (the default; its SYNONYM
 A320 to the dummy model J2M___), or a directory of the user's licensed BADA 3 files
 (SYNONYM.NEW, BADA.GPF and the model's OPF/APF, or the XML layout pyBADA also reads).
 Licensed files are only read from the directory the user names; nothing here copies or
-prints their content, and errors name files, never values.
+prints their content, and errors name files and coefficients, never values.
+
+Every file pyBADA will read is checked before it reads it (:func:`check_bada_files`):
+a regular file of at most :data:`arsim.bounds.MAX_INPUT_FILE_BYTES`, laid out as pyBADA's
+reader expects. pyBADA's OPF and APF readers never return on a file that ends early
+(the OPF's record search and the APF's loop up to "THE END" read past the end for ever),
+so a truncated, empty or foreign file is one line here, not a hang. The coefficients are
+then validated once (:func:`validate_coefficients`), naming the file and the coefficient.
 """
 
 from __future__ import annotations
 
 import contextlib
 import io
-from dataclasses import dataclass
+import math
+import stat
+from collections.abc import Mapping
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
 
+from arsim.bounds import MAX_INPUT_FILE_BYTES
 from arsim.errors import BadaDataError
+from arsim.units import FT
 
 CONFIGS = ("CR", "IC", "TO", "AP", "LD")
 """BADA 3 aerodynamic configurations, in OPF order."""
@@ -23,7 +35,32 @@ CONFIGS = ("CR", "IC", "TO", "AP", "LD")
 OPF_RECORDS = 22
 """Data records ("CD" lines) of a BADA 3 ASCII OPF file: its format is fixed."""
 
+OPF_SECTIONS = (
+    ("Actype", 1),
+    ("Mass (t)", 1),
+    ("Flight envelope", 1),
+    ("Aerodynamics", 12),
+    ("Engine Thrust", 3),
+    ("Fuel Consumption", 3),
+    ("Ground", 1),
+)
+"""OPF sections (header ``CC====== <name>``) and the data records pyBADA reads after each:
+aerodynamics = wing record + 5 configurations + 2 spoiler + 2 gear + 2 brake records."""
+
+APF_RECORDS = 4
+"""Fewest data records of an APF before "THE END": one company line and its LO/AV/HI lines."""
+
+GPF_PHASES = {"CR": "cr", "IC": "ic", "TO": "to", "AP": "app", "LD": "lnd"}
+"""BADA.GPF flight phase of each configuration (BADA 3 user manual section 5)."""
+
+ISA_CEILING_FT = 20_000.0 / FT
+"""Highest altitude the ISA model of :mod:`arsim.atmosphere` covers, ft (20 km, ISO 2533)."""
+
 EngineType = Literal["JET", "TURBOPROP", "PISTON", "ELECTRIC"]
+
+
+def _default_bank() -> dict[str, float]:
+    return {"CR": 45.0, "IC": 45.0, "TO": 25.0, "AP": 45.0, "LD": 25.0}
 
 
 @dataclass(frozen=True)
@@ -58,7 +95,7 @@ class Bada3Coefficients:
     cd0_gear: float
     """Parasitic drag increment with the landing gear down."""
     vstall_kcas: dict[str, float]
-    """Stall speed by configuration, kt CAS."""
+    """Stall speed by configuration at the reference mass, kt CAS."""
     cf1: float
     """1st thrust specific fuel consumption coefficient, kg/(min kN) (jet)."""
     cf2: float
@@ -72,9 +109,26 @@ class Bada3Coefficients:
     ctc: tuple[float, float, float, float, float]
     """Max climb thrust coefficients Ctc1..Ctc5 (jet: N, ft, 1/ft^2, K, 1/K)."""
     vmo_kcas: float
+    """Maximum operating speed VMO, kt CAS."""
     mmo: float
+    """Maximum operating Mach number MMO."""
     max_alt_ft: float
     """Maximum operating altitude hMO, ft."""
+    hmax_ft: float = 0.0
+    """Maximum altitude at MTOW in ISA, Hmax, ft (0: hMO at every mass and temperature)."""
+    temp_grad: float = 0.0
+    """Temperature gradient on the maximum altitude, Gt, ft/K."""
+    mass_grad: float = 0.0
+    """Mass gradient on the maximum altitude, Gw, ft/kg."""
+    cv_min: float = 1.3
+    """Minimum speed coefficient CVmin (BADA.GPF ``C_v_min``): Vmin = CVmin Vstall."""
+    cv_min_to: float = 1.2
+    """Minimum speed coefficient at take-off (BADA.GPF ``C_v_min_to``)."""
+    max_bank_deg: Mapping[str, float] = field(default_factory=_default_bank)
+    """Maximum bank angle of civil flight by configuration, deg (BADA.GPF ``ang_bank_max``)."""
+    max_accel: float = 2.0 * FT
+    """Maximum longitudinal acceleration of civil flight, m/s^2 (BADA.GPF ``acc_long_max``,
+    2 ft/s^2)."""
 
     @property
     def is_demo(self) -> bool:
@@ -88,6 +142,15 @@ class Bada3Coefficients:
                 f"{self.aircraft}; not the licensed BADA 3 {self.aircraft})"
             )
         return f"user's BADA 3 files in {self.directory} (model {self.model} for {self.aircraft})"
+
+    def model_label(self) -> str:
+        """The model and data actually used, in a few words: ``BADA 3 model J2M___, demo data``."""
+        return f"BADA 3 model {self.model}, {self.source} data"
+
+    def label(self) -> str:
+        """Title naming the aircraft, the model and the data: ``A320 (BADA 3 model J2M___,
+        demo data)``."""
+        return f"{self.aircraft} ({self.model_label()})"
 
 
 def demo_directory() -> Path:
@@ -103,7 +166,8 @@ def load_coefficients(
     """Read the BADA 3 model of ``aircraft`` from pyBADA's demo data or from ``bada_dir``.
 
     Raises :class:`BadaDataError` naming the directory or file and the reason when the
-    directory is missing, the aircraft is unknown or a file cannot be parsed.
+    directory is missing, the aircraft is unknown, a file cannot be parsed or a
+    coefficient is outside what the model means (:func:`validate_coefficients`).
     """
     if not aircraft or not aircraft.strip():
         raise BadaDataError("must be a non-empty aircraft designator", field="aircraft")
@@ -115,8 +179,124 @@ def load_coefficients(
         if not directory.is_dir():
             raise BadaDataError(f"{directory} is not a directory", field="--bada-dir")
     model = _resolve_model(directory, aircraft, source)
+    check_model_files(directory, model)
     ac = _parse_with_pybada(directory, aircraft, model)
     return _coefficients_from(ac, aircraft, model, source, directory)  # type: ignore[arg-type]
+
+
+# --- the files, before pyBADA reads them --------------------------------------------------
+
+
+def check_input_file(path: Path) -> bool:
+    """Whether ``path`` exists; if it does, it must be a regular file pyBADA may read.
+
+    Raises :class:`BadaDataError` naming the file when it is a directory, a device, a FIFO
+    or a socket (reading one never ends), larger than MAX_INPUT_FILE_BYTES, or unreadable.
+    """
+    try:
+        st = path.stat()
+    except FileNotFoundError:
+        return False
+    except OSError as exc:
+        raise BadaDataError(f"cannot be read ({exc.strerror})", source=str(path)) from None
+    if not stat.S_ISREG(st.st_mode):
+        raise BadaDataError("is not a regular file", source=str(path))
+    if st.st_size > MAX_INPUT_FILE_BYTES:
+        raise BadaDataError(
+            f"is {st.st_size / 2**20:.1f} MiB, larger than the "
+            f"{MAX_INPUT_FILE_BYTES / 2**20:.0f} MiB a BADA 3 file can be",
+            source=str(path),
+        )
+    return True
+
+
+def _lines(path: Path) -> list[str]:
+    try:
+        return path.read_text(encoding="latin-1").splitlines()
+    except OSError as exc:
+        raise BadaDataError(f"cannot be read ({exc.strerror})", source=str(path)) from None
+
+
+def check_opf_layout(path: Path) -> None:
+    """The OPF's sections, in order, each with the data records pyBADA reads after it.
+
+    pyBADA reads a fixed number of ``CD`` records after each ``CC====== <section>`` header
+    and searches for ever when the file ends first; so every section must be there once,
+    in :data:`OPF_SECTIONS` order, with its records, and the wing record must announce 5
+    configurations.
+    """
+    lines = _lines(path)
+    records = sum(1 for line in lines if line.startswith("CD"))
+    where = str(path)
+    starts: list[int] = []
+    for name, _ in OPF_SECTIONS:
+        at = [i for i, line in enumerate(lines) if f"CC====== {name}" in line]
+        if len(at) != 1:
+            state = "no" if not at else f"{len(at)}"
+            raise BadaDataError(
+                f"has {state} '{name}' section{'s' if len(at) > 1 else ''} ({records} data "
+                f"records, a BADA 3 OPF has {OPF_RECORDS}): truncated or not an OPF file",
+                source=where,
+            )
+        if starts and at[0] <= starts[-1]:
+            raise BadaDataError(
+                f"has its '{name}' section out of order: not a BADA 3 OPF file", source=where
+            )
+        starts.append(at[0])
+    ends = [*starts[1:], len(lines)]
+    for (name, expected), start, end in zip(OPF_SECTIONS, starts, ends, strict=True):
+        found = [line for line in lines[start + 1 : end] if line.startswith("CD")]
+        if len(found) < expected:
+            raise BadaDataError(
+                f"has {len(found)} data records in its '{name}' section, a BADA 3 OPF has "
+                f"{expected}: truncated or not an OPF file",
+                source=where,
+            )
+        if name == "Aerodynamics":
+            tokens = found[0].split()
+            if len(tokens) < 2 or tokens[1] != str(len(CONFIGS)):
+                raise BadaDataError(
+                    f"does not announce {len(CONFIGS)} aerodynamic configurations in its "
+                    "wing record: not a BADA 3 OPF file",
+                    source=where,
+                )
+
+
+def check_apf_layout(path: Path) -> None:
+    """The APF ends with a "THE END" line after its company records (pyBADA reads up to it)."""
+    lines = _lines(path)
+    end = next(
+        (i for i, line in enumerate(lines) if not line.startswith("CD") and "THE END" in line),
+        None,
+    )
+    if end is None:
+        raise BadaDataError("has no 'THE END' line: truncated or not an APF file", source=str(path))
+    records = sum(1 for line in lines[:end] if line.startswith("CD"))
+    if records < APF_RECORDS:
+        raise BadaDataError(
+            f"has {records} data records, a BADA 3 APF has at least {APF_RECORDS} "
+            "(a company and its LO/AV/HI mass records): truncated or not an APF file",
+            source=str(path),
+        )
+
+
+def check_directory_files(directory: Path) -> None:
+    """The synonym and global parameter files of ``directory``, before pyBADA reads them."""
+    for name in ("SYNONYM.NEW", "SYNONYM.xml", "BADA.GPF", "GPF.xml"):
+        check_input_file(directory / name)
+
+
+def check_model_files(directory: Path, model: str) -> None:
+    """The model's OPF and APF (or its XML file), before pyBADA reads them."""
+    opf, apf = directory / f"{model}.OPF", directory / f"{model}.APF"
+    if check_input_file(opf) and check_input_file(apf):
+        check_opf_layout(opf)
+        check_apf_layout(apf)
+        return
+    check_input_file(directory / model / f"{model}.xml")
+
+
+# --- pyBADA -------------------------------------------------------------------------------
 
 
 def _resolve_model(directory: Path, aircraft: str, source: str) -> str:
@@ -124,6 +304,7 @@ def _resolve_model(directory: Path, aircraft: str, source: str) -> str:
     from pyBADA.bada3 import Parser
 
     where = "pyBADA's BADA 3 demo data" if source == "demo" else str(directory)
+    check_directory_files(directory)
     has_gpf = (directory / "BADA.GPF").is_file() or (directory / "GPF.xml").is_file()
     if not has_gpf:
         raise BadaDataError(
@@ -140,6 +321,9 @@ def _resolve_model(directory: Path, aircraft: str, source: str) -> str:
     candidates = [model] if model else []
     candidates.append(aircraft.ljust(6, "_"))
     for name in candidates:
+        for path in (directory / f"{name}.OPF", directory / f"{name}.APF"):
+            check_input_file(path)  # a FIFO or a device is an error, not "no such model"
+        check_input_file(directory / name / f"{name}.xml")
         if _model_files_exist(directory, name):
             return name
     if model:
@@ -160,19 +344,18 @@ def _model_files_exist(directory: Path, model: str) -> bool:
 
 
 def _parse_with_pybada(directory: Path, aircraft: str, model: str) -> Any:
-    from pyBADA.bada3 import Bada3Aircraft
+    from pyBADA.bada3 import Bada3Aircraft, Parser
 
-    opf = directory / f"{model}.OPF"
-    if opf.is_file():
-        # pyBADA's OPF reader never returns on a file with too few records: count them first.
-        with opf.open(encoding="latin-1") as f:
-            records = sum(1 for line in f if line.startswith("CD"))
-        if records < OPF_RECORDS:
+    gpf = directory / "BADA.GPF"
+    if gpf.is_file():
+        try:
+            with _quiet():
+                Parser.readGPF(str(directory))
+        except Exception as exc:  # pyBADA's GPF reader fails with IndexError, ValueError...
             raise BadaDataError(
-                f"has {records} data records, a BADA 3 OPF has {OPF_RECORDS}: truncated or "
-                "not an OPF file",
-                source=str(opf),
-            )
+                f"cannot be parsed as a BADA 3 global parameter file ({type(exc).__name__})",
+                source=str(gpf),
+            ) from None
     try:
         with _quiet():
             ac = Bada3Aircraft(badaVersion="user", acName=aircraft, filePath=str(directory))
@@ -186,34 +369,65 @@ def _parse_with_pybada(directory: Path, aircraft: str, model: str) -> Any:
     return ac
 
 
+def _gpf_value(ac: Any, name: str, engine: str, phase: str, where: str) -> float:
+    from pyBADA.bada3 import Parser
+
+    try:
+        value = Parser.getGPFValue(ac.GPFdata, name, engine=engine, phase=phase, flight="civ")
+    except Exception:  # a GPF list of the wrong shape
+        value = None
+    if value is None:
+        raise BadaDataError(
+            f"has no {name} for civil {engine.lower()} flight in phase {phase}", source=where
+        )
+    return float(value)
+
+
 def _coefficients_from(
     ac: Any, aircraft: str, model: str, source: Literal["demo", "user"], directory: Path
 ) -> Bada3Coefficients:
     where = str(directory / f"{model}.OPF")
-    try:
-        cd0 = {c: float(ac.CD0[c]) for c in CONFIGS}
-        cd2 = {c: float(ac.CD2[c]) for c in CONFIGS}
-        values = dict(
-            engine_type=str(ac.engineType).upper(),
-            n_engines=int(ac.numberOfEngines),
-            wing_area=float(ac.S),
-            reference_mass=float(ac.MREF),
-            min_mass=float(ac.mass["minimum"]),
-            max_mass=float(ac.mass["maximum"]),
-            cd0_gear=float(ac.CD0.get("GEAR_DOWN", 0.0)),
-            vstall_kcas={c: float(ac.Vstall[c]) for c in CONFIGS},
-            cf1=float(ac.Cf[0]),
-            cf2=float(ac.Cf[1]),
-            cf3=float(ac.CfDes[0]),
-            cf4=float(ac.CfDes[1]),
-            cfcr=float(ac.CfCrz),
-            ctc=tuple(float(v) for v in ac.Ct[:5]),
-            vmo_kcas=float(ac.VMO),
-            mmo=float(ac.MMO),
-            max_alt_ft=float(ac.hmo),
-        )
-    except (AttributeError, KeyError, IndexError, TypeError, ValueError):
-        raise BadaDataError(f"lacks coefficients arsim needs for {model}", source=where) from None
+
+    def get(name: str, read: Any) -> Any:
+        # pyBADA stores a NaN it read as None: either way the coefficient is not a number.
+        try:
+            return read()
+        except (AttributeError, KeyError, IndexError, TypeError, ValueError, OverflowError):
+            raise BadaDataError(
+                f"{name} is missing or not a number (model {model})", source=where
+            ) from None
+
+    cd0 = {c: get(f"CD0 ({c})", lambda c=c: float(ac.CD0[c])) for c in CONFIGS}
+    cd2 = {c: get(f"CD2 ({c})", lambda c=c: float(ac.CD2[c])) for c in CONFIGS}
+    vstall = {c: get(f"Vstall ({c})", lambda c=c: float(ac.Vstall[c])) for c in CONFIGS}
+    ctc = tuple(get(f"Ctc{i + 1}", lambda i=i: float(ac.Ct[i])) for i in range(5))
+    values = dict(
+        engine_type=get("engine type", lambda: str(ac.engineType).upper()),
+        n_engines=get("number of engines", lambda: int(ac.numberOfEngines)),
+        wing_area=get("S (wing area)", lambda: float(ac.S)),
+        reference_mass=get("reference mass", lambda: float(ac.MREF)),
+        min_mass=get("minimum mass", lambda: float(ac.mass["minimum"])),
+        max_mass=get("maximum mass", lambda: float(ac.mass["maximum"])),
+        cd0_gear=get("CD0 (gear down)", lambda: float(ac.CD0.get("GEAR_DOWN", 0.0))),
+        vstall_kcas=vstall,
+        cf1=get("Cf1", lambda: float(ac.Cf[0])),
+        cf2=get("Cf2", lambda: float(ac.Cf[1])),
+        cf3=get("Cf3", lambda: float(ac.CfDes[0])),
+        cf4=get("Cf4", lambda: float(ac.CfDes[1])),
+        cfcr=get("Cfcr", lambda: float(ac.CfCrz)),
+        ctc=ctc,
+        vmo_kcas=get("VMO", lambda: float(ac.VMO)),
+        mmo=get("MMO", lambda: float(ac.MMO)),
+        max_alt_ft=get("hMO (max altitude)", lambda: float(ac.hmo)),
+        hmax_ft=get("Hmax", lambda: float(ac.Hmax)),
+        temp_grad=get("Gt (temperature gradient)", lambda: float(ac.tempGrad)),
+        mass_grad=get("Gw (mass gradient)", lambda: float(ac.mass["mass grad"])),
+    )
+    engine_type = values["engine_type"]
+    if engine_type not in ("JET", "TURBOPROP", "PISTON", "ELECTRIC"):
+        raise BadaDataError(f"unknown engine type {engine_type!r}", source=where)
+    gpf = str(directory / "BADA.GPF")
+    engine = str(engine_type)
     coefficients = Bada3Coefficients(
         aircraft=aircraft,
         model=model,
@@ -221,16 +435,115 @@ def _coefficients_from(
         directory=directory,
         cd0=cd0,
         cd2=cd2,
-        **values,  # type: ignore[arg-type]
+        cv_min=_gpf_value(ac, "C_v_min", engine, "cr", gpf),
+        cv_min_to=_gpf_value(ac, "C_v_min_to", engine, "to", gpf),
+        max_bank_deg={
+            c: _gpf_value(ac, "ang_bank_max", engine, p, gpf) for c, p in GPF_PHASES.items()
+        },
+        max_accel=_gpf_value(ac, "acc_long_max", engine, "cr", gpf) * FT,
+        **values,
     )
-    if coefficients.engine_type not in ("JET", "TURBOPROP", "PISTON", "ELECTRIC"):
-        raise BadaDataError(f"unknown engine type {coefficients.engine_type!r}", source=where)
-    for name in ("wing_area", "reference_mass", "min_mass", "max_mass"):
-        if not getattr(coefficients, name) > 0:
-            raise BadaDataError(f"{name} must be positive", source=where)
-    if coefficients.engine_type == "JET" and not coefficients.cf2 > 0:
-        raise BadaDataError("Cf2 must be positive for a jet", source=where)
+    validate_coefficients(coefficients, where, gpf)
     return coefficients
+
+
+# --- the coefficients ---------------------------------------------------------------------
+
+
+def validate_coefficients(c: Bada3Coefficients, where: str, gpf: str = "BADA.GPF") -> None:
+    """Every coefficient arsim uses is finite and where the BADA 3 model means something.
+
+    One :class:`BadaDataError` naming the file (``where``: the OPF, ``gpf``: the GPF) and
+    the coefficient, never its value (the files may be licensed). The rules:
+
+    - S, the reference, minimum and maximum masses, VMO, MMO, hMO, every Vstall, Cf1,
+      Cfcr and Ctc1 positive; at least one engine (BADA 3 user manual section 3);
+    - minimum mass <= reference mass <= maximum mass (the reference mass is the file's,
+      never the user's ``--mass-kg``);
+    - the clean polar CD0/CD2 (CR) positive, the other polars and the gear CD0 not
+      negative (a zero polar is one the type lacks: the clean one is flown, as BADA 3 does);
+    - Cf2 positive for jets and turboprops (eta = Cf1 (1 +- V/Cf2)), Cf4 positive for
+      them (idle flow Cf3 (1 - Hp/Cf4)), Cf3 not negative, Ctc2 positive (1 - Hp/Ctc2);
+    - Hmax not negative, hMO within the 20 km the ISA model covers;
+    - from BADA.GPF: CVmin and CVmin(TO) at least 1, bank limits within 0..90 deg,
+      the longitudinal acceleration limit positive.
+    """
+
+    def fail(name: str, reason: str, source: str = where) -> None:
+        raise BadaDataError(f"{name} {reason}", source=source)
+
+    numbers: list[tuple[str, float]] = [
+        ("S (wing area)", c.wing_area),
+        ("reference mass", c.reference_mass),
+        ("minimum mass", c.min_mass),
+        ("maximum mass", c.max_mass),
+        ("VMO", c.vmo_kcas),
+        ("MMO", c.mmo),
+        ("hMO (max altitude)", c.max_alt_ft),
+        ("Hmax", c.hmax_ft),
+        ("Gt (temperature gradient)", c.temp_grad),
+        ("Gw (mass gradient)", c.mass_grad),
+        ("CD0 (gear down)", c.cd0_gear),
+        ("Cf1", c.cf1),
+        ("Cf2", c.cf2),
+        ("Cf3", c.cf3),
+        ("Cf4", c.cf4),
+        ("Cfcr", c.cfcr),
+        *((f"Ctc{i + 1}", v) for i, v in enumerate(c.ctc)),
+        *((f"Vstall ({k})", c.vstall_kcas[k]) for k in CONFIGS),
+        *((f"CD0 ({k})", c.cd0[k]) for k in CONFIGS),
+        *((f"CD2 ({k})", c.cd2[k]) for k in CONFIGS),
+    ]
+    for name, value in numbers:
+        if not math.isfinite(value):
+            fail(name, "is not a finite number")
+    positive = [
+        ("S (wing area)", c.wing_area),
+        ("reference mass", c.reference_mass),
+        ("minimum mass", c.min_mass),
+        ("maximum mass", c.max_mass),
+        ("VMO", c.vmo_kcas),
+        ("MMO", c.mmo),
+        ("hMO (max altitude)", c.max_alt_ft),
+        ("Cf1", c.cf1),
+        ("Cfcr", c.cfcr),
+        ("Ctc1", c.ctc[0]),
+        ("Ctc2", c.ctc[1]),
+        ("CD0 (CR)", c.cd0["CR"]),
+        ("CD2 (CR)", c.cd2["CR"]),
+        *((f"Vstall ({k})", c.vstall_kcas[k]) for k in CONFIGS),
+    ]
+    if c.engine_type in ("JET", "TURBOPROP"):
+        positive += [("Cf2", c.cf2), ("Cf4", c.cf4)]
+    for name, value in positive:
+        if not value > 0:
+            fail(name, "must be positive")
+    not_negative = [
+        ("Hmax", c.hmax_ft),
+        ("Cf3", c.cf3),
+        ("CD0 (gear down)", c.cd0_gear),
+        *((f"CD0 ({k})", c.cd0[k]) for k in CONFIGS),
+        *((f"CD2 ({k})", c.cd2[k]) for k in CONFIGS),
+    ]
+    for name, value in not_negative:
+        if value < 0:
+            fail(name, "must not be negative")
+    if c.n_engines < 1:
+        fail("number of engines", "must be at least 1")
+    if c.min_mass > c.max_mass:
+        fail("minimum mass", "is above the maximum mass")
+    if not c.min_mass <= c.reference_mass <= c.max_mass:
+        fail("reference mass", "is outside the file's minimum..maximum mass")
+    if c.max_alt_ft > ISA_CEILING_FT:
+        fail("hMO (max altitude)", "is above the 20 km the ISA atmosphere model covers")
+    for name, value in (("C_v_min", c.cv_min), ("C_v_min_to", c.cv_min_to)):
+        if not (math.isfinite(value) and value >= 1.0):
+            fail(name, "must be a number of at least 1 (Vmin = CVmin Vstall)", gpf)
+    for config, value in c.max_bank_deg.items():
+        if not (math.isfinite(value) and 0.0 < value < 90.0):
+            fail(f"ang_bank_max ({GPF_PHASES[config]})", "must be within 0..90 deg", gpf)
+    if not (math.isfinite(c.max_accel) and c.max_accel > 0):
+        fail("acc_long_max", "must be positive", gpf)
 
 
 @contextlib.contextmanager

@@ -14,6 +14,10 @@ Choices where the paper leaves BADA 3 (``strict_paper=False``, the default):
 
 ``strict_paper=True`` gives Algorithm 2 exactly as printed: no floor, no Cfcr.
 
+A configuration whose polar the OPF gives as zero (CD0 = CD2 = 0: the type has no such
+flap setting, as the demo GA____ and BZJT__ in IC and AP) is flown on the clean polar,
+as BADA 3 does (user manual 3.6; pyBADA's ``CD``), never with zero drag.
+
 Thrust is the thrust the total-energy model requires, T = D + m (g h_dot/V + V_dot);
 it is not bounded, so a negative value says the aircraft must shed energy with drag
 devices or idle thrust.
@@ -58,8 +62,9 @@ class Bada3Performance:
         self.coefficients = coefficients
         self.strict_paper = strict_paper
         c = coefficients
-        self._cd0 = np.array([c.cd0["CR"], c.cd0["IC"], c.cd0["AP"]])
-        self._cd2 = np.array([c.cd2["CR"], c.cd2["IC"], c.cd2["AP"]])
+        polars = [_polar(c, name) for name in CONFIG_NAMES]
+        self._cd0 = np.array([cd0 for cd0, _ in polars])
+        self._cd2 = np.array([cd2 for _, cd2 in polars])
 
     @classmethod
     def load(
@@ -215,3 +220,10 @@ class Bada3Performance:
             level = (hdot > DESCENT_RATE) & (hdot < CLIMB_RATE)
             nominal = np.maximum(np.where(level, nominal * self.coefficients.cfcr, nominal), idle)
         return np.where((hdot >= 0.0) | (alt < IDLE_ALT), nominal, idle)
+
+
+def _polar(c: Bada3Coefficients, config: str) -> tuple[float, float]:
+    """(CD0, CD2) of ``config``; the clean polar when the OPF's is zero (see module docstring)."""
+    if c.cd0[config] == 0.0 and c.cd2[config] == 0.0:
+        return c.cd0["CR"], c.cd2["CR"]
+    return c.cd0[config], c.cd2[config]

@@ -86,7 +86,7 @@ def _leg(a: Waypoint, b: Waypoint) -> str:
 
 
 def check_geodetic_distances(spec: ProcedureSpec, source: str) -> None:
-    """Each lat_deg/lon_deg waypoint's geodesic distance from the origin d <= 2 MAX_OFFSET_M, m.
+    """Geodesic distance of each lat/lon waypoint from the origin d <= 2 MAX_OFFSET_M (m).
 
     Checked before any projection: a point far round the Earth has no local position.
     """
@@ -122,9 +122,8 @@ def check_local_offsets(spec: ProcedureSpec, points: Sequence[Waypoint], source:
 # --- the approach ------------------------------------------------------------------------
 
 
-def check_entry(p: Procedure, spec: ProcedureSpec) -> None:
-    """Entry index i_entry <= n - 2: at least the final segment (FAP -> threshold) is flown;
-    the in-trail fix is not before the entry (i_trail >= i_entry)."""
+def check_entry(p: Procedure) -> None:
+    """Entry index i_entry <= n - 2 of the n approach fixes: at least the final is flown."""
     names = [w.name for w in p.approach]
     i_entry = names.index(p.entry.name)
     if i_entry > len(names) - 2:
@@ -134,7 +133,12 @@ def check_entry(p: Procedure, spec: ProcedureSpec) -> None:
             source=p.source,
             field="entry",
         )
-    i_trail = names.index(p.in_trail_from.name)
+
+
+def check_in_trail_fix(p: Procedure, spec: ProcedureSpec) -> None:
+    """In-trail fix index i_trail >= i_entry: arrivals reach it after they appear."""
+    names = [w.name for w in p.approach]
+    i_entry, i_trail = names.index(p.entry.name), names.index(p.in_trail_from.name)
     if i_trail < i_entry:
         raise ProcedureFileError(
             f"{p.in_trail_from.name} comes before the entry {p.entry.name}: arrivals would "
@@ -160,8 +164,7 @@ def check_leg_lengths(p: Procedure) -> None:
 
 
 def check_final(p: Procedure) -> None:
-    """The FAP is before the threshold, s(FAP) < 0 m, and the final course is within
-    MAX_FINAL_OFFSET_DEG of the runway track: |psi(FAP, T) - track| <= 30 deg."""
+    """The final approach fix is before the threshold: s(FAP) < 0 m."""
     route, rwy = p.approach, p.runway
     fap, thr, i = route[-2], rwy.threshold, len(route) - 2
     s = along_runway(p, fap)
@@ -176,6 +179,12 @@ def check_final(p: Procedure) -> None:
             source=p.source,
             field=f"approach[{i}]",
         )
+
+
+def check_final_alignment(p: Procedure) -> None:
+    """Final course within 30 deg of the runway track: |psi(FAP, T) - track| <= 30 deg."""
+    route, rwy = p.approach, p.runway
+    fap, thr, i = route[-2], rwy.threshold, len(route) - 2
     final = course_deg(fap, thr)
     offset = turn_deg(math.degrees(rwy.track), final)
     if abs(offset) > MAX_FINAL_OFFSET_DEG:
@@ -189,8 +198,10 @@ def check_final(p: Procedure) -> None:
 
 
 def check_order_along_final(p: Procedure) -> None:
-    """From the in-trail fix on, s(P) increases strictly towards the threshold (s(T) = 0):
-    arrivals in trail fly one after the other towards the runway."""
+    """From the in-trail fix on, s(P) (m) increases strictly up to s(T) = 0 at the threshold.
+
+    Arrivals in trail fly one after the other towards the runway.
+    """
     route = p.approach
     first = [w.name for w in route].index(p.in_trail_from.name)
     for i in range(first, len(route) - 1):
@@ -228,8 +239,10 @@ def _cross(o: Waypoint, a: Waypoint, b: Waypoint) -> float:
 
 
 def crossing(a: Waypoint, b: Waypoint, c: Waypoint, d: Waypoint) -> tuple[float, float] | None:
-    """Where segments AB and CD meet (x, y in m), or None: the signs of the cross products
-    (B - A) x (C - A) and (B - A) x (D - A) differ, and those of CD with A and B."""
+    """Where AB and CD meet (x, y, m) or None: (B-A)x(C-A), (B-A)x(D-A) differ in sign, so CD's.
+
+    Collinear segments meet where they overlap.
+    """
     d1, d2 = _cross(a, b, c), _cross(a, b, d)
     d3, d4 = _cross(c, d, a), _cross(c, d, b)
     if d1 * d2 > 0.0 or d3 * d4 > 0.0:
@@ -287,8 +300,7 @@ def check_turn_room(
 
 
 def check_approach_turn_room(p: Procedure) -> None:
-    """Every approach leg after a turn has room for it (see :func:`check_turn_room`), at the
-    faster of the speeds flown to and from its first waypoint."""
+    """Each approach leg L >= 2 R |sin dpsi| (m), V = max of the speeds to and from its start."""
     route = p.approach
     for i in range(1, len(route) - 1):
         a, b, c = route[i - 1], route[i], route[i + 1]
@@ -369,19 +381,25 @@ def _check_gradient(
         )
 
 
-def check_missed_approach(p: Procedure) -> None:
-    """The missed approach MAPt -> climb-out end -> holding fix -> rejoin -> approach:
-    the climb-out end within MAX_OFFSET_M of the origin, room for each turn, gradients."""
-    ma, src = p.missed_approach, p.source
-    mapt, co, hold, rejoin = ma.mapt, ma.climb_out_end, ma.holding, ma.rejoin
-    field = "missed_approach.climb_out.distance_m"
+def check_climb_out_end(p: Procedure) -> None:
+    """The computed climb-out end at |x|, |y| <= MAX_OFFSET_M (m), like every waypoint."""
+    co = p.missed_approach.climb_out_end
     if max(abs(co.x), abs(co.y)) > MAX_OFFSET_M:
         raise ProcedureFileError(
             f"the climb-out end {co.name} is at x = {co.x / 1e3:.1f} km, y = {co.y / 1e3:.1f} "
             f"km from the origin; at most {MAX_OFFSET_M / 1e3:.0f} km each way",
-            source=src,
-            field=field,
+            source=p.source,
+            field="missed_approach.climb_out.distance_m",
         )
+
+
+def check_missed_approach(p: Procedure) -> None:
+    """Legs MAPt -> climb-out end -> fix -> rejoin -> next: L >= 2 R |sin dpsi|, |dz|/L <= 10 %.
+
+    The climb-out climbs (dz > 0); the heading after the holding is its inbound course.
+    """
+    ma, src = p.missed_approach, p.source
+    mapt, co, hold, rejoin = ma.mapt, ma.climb_out_end, ma.holding, ma.rejoin
     final = course_deg(p.approach[-2], p.threshold)
     for a, b in ((mapt, co), (co, hold.fix), (hold.fix, rejoin)):
         length = math.hypot(b.x - a.x, b.y - a.y)
@@ -410,13 +428,16 @@ def check_missed_approach(p: Procedure) -> None:
 
 def check_flyable(p: Procedure, spec: ProcedureSpec) -> None:
     """Every rule above, in the order a reader would fix them: the first that fails raises."""
-    check_entry(p, spec)
+    check_entry(p)
+    check_in_trail_fix(p, spec)
     check_leg_lengths(p)
     check_final(p)
+    check_final_alignment(p)
     check_turns(p)
     check_self_crossing(p)
     check_order_along_final(p)
     check_approach_turn_room(p)
     check_descent(p)
     check_duration(p)
+    check_climb_out_end(p)
     check_missed_approach(p)

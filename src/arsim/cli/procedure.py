@@ -60,7 +60,9 @@ def export(
 
 @app.command()
 def check(procedure: Target) -> None:
-    """Validate a procedure; print a short summary (exit 0) or the first error (exit 2)."""
+    """Validate a procedure (fields, names, and the geometry flying it needs: turns, leg
+    lengths, gradients, order along the runway); print a short summary (exit 0) or the
+    first error (exit 2)."""
     from arsim.airspace import load_procedure
 
     p = load_procedure(procedure)

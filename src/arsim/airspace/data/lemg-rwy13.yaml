@@ -26,8 +26,12 @@ origin:
 
 # Waypoints: name (letters, digits, - and _), position as x_m and y_m (local frame) or
 # as lat_deg and lon_deg (WGS-84), z_m altitude above mean sea level, and speed_mps the
-# horizontal speed to fly *to* the waypoint (> 0). No altitude may be below the runway
-# threshold, except the far runway end's.
+# horizontal speed to fly *to* the waypoint. No altitude may be below the runway
+# threshold, except the far runway end's. Ranges: x_m, y_m within 300 km of the origin,
+# z_m -500..15000 m, speed_mps 20..180 m/s. `arsim procedure check` also checks what
+# flying the approach needs: turns of at most 120 deg, legs long enough for a 25-deg-bank
+# turn, descents of at most 10 %, the final within 30 deg of the runway and in order
+# towards the threshold, no crossing of the path with itself.
 waypoints:
   # The paper prints LOJAS at y = 7950.47 m: a digit was lost. The published fix
   # (37.207275 N, 4.153918 W) is at y = 57950 m, and x agrees to 3 m; corrected here.

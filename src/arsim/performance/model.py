@@ -43,6 +43,10 @@ class AircraftData(Protocol):
 
     def describe_source(self) -> str: ...
 
+    def model_label(self) -> str: ...
+
+    def label(self) -> str: ...
+
 
 class PerformanceModel(Protocol):
     """Thrust (N) required by the total-energy model and the fuel flow (kg/s) it burns."""

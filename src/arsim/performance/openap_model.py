@@ -47,6 +47,11 @@ class OpenapAircraft:
     min_mass: float
     max_mass: float
     max_alt_ft: float
+    """OpenAP's ceiling, ft."""
+    vmo_kcas: float | None = None
+    """OpenAP's VMO, kt CAS (None when OpenAP gives none for the type)."""
+    mmo: float | None = None
+    """OpenAP's MMO (None when OpenAP gives none for the type)."""
     model: str = "openap"
     source: str = "openap"
 
@@ -56,6 +61,14 @@ class OpenapAircraft:
 
     def describe_source(self) -> str:
         return f"OpenAP open performance model ({self.aircraft}, {self.engine} engines)"
+
+    def model_label(self) -> str:
+        """The model and data actually used, in a few words: ``OpenAP, CFM56-5B4 engines``."""
+        return f"OpenAP, {self.engine} engines"
+
+    def label(self) -> str:
+        """Title naming the aircraft, the model and the data: ``A320 (OpenAP, ...)``."""
+        return f"{self.aircraft} ({self.model_label()})"
 
 
 class OpenapPerformance:
@@ -80,6 +93,8 @@ class OpenapPerformance:
             min_mass=float(data["oew"]),
             max_mass=float(data["mtow"]),
             max_alt_ft=float(data.get("ceiling", 12000.0)) / FT,
+            vmo_kcas=_positive(data.get("vmo")),
+            mmo=_positive(data.get("mmo")),
         )
 
     @classmethod
@@ -174,3 +189,12 @@ class OpenapPerformance:
         del alt_rate
         t = np.maximum(np.asarray(thrust, dtype=float), self.idle_thrust(alt, tas))
         return np.asarray(self._fuel.at_thrust(t), dtype=float)
+
+
+def _positive(value: object) -> float | None:
+    """``value`` as a positive finite float, or None (OpenAP leaves some limits empty)."""
+    try:
+        number = float(value)  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        return None
+    return number if np.isfinite(number) and number > 0 else None

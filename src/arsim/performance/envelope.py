@@ -1,0 +1,399 @@
+"""The flight envelope of a performance model: the states where its numbers mean something.
+
+A state outside it (below the stall speed, above VMO/MMO or the maximum altitude, banked
+beyond the model's maximum, a climb the thrust cannot give, an acceleration beyond the
+model's bound) is a user's mistake: :func:`state_violations` names each limit crossed,
+and :func:`check_procedure` refuses a procedure whose speeds or altitudes the aircraft
+type cannot fly. Speeds are compared as CAS (BADA gives VMO and Vstall in kt CAS).
+
+The limits, with their units and sources:
+
+- stall speed, kt CAS: Vstall(config) sqrt(m / m_ref) sqrt(n_z) (BADA 3 user manual
+  3.4, mass correction of the OPF's Vstall; n_z = cos(gamma) / cos(bank), the load
+  factor of the lift equation). This is BADA's *certified* lower bound (pyBADA's
+  ``VMin(envelopeType="CERTIFIED")``), not the operational Vmin = CVmin Vstall
+  (CVmin = 1.3, take-off 1.2; BADA 3 user manual 3.5): the paper's Algorithm 1 flies
+  the clean polar in level flight and the IC polar in the climb below that Vmin (160 kt
+  at 5000 ft, the README's 160 kt climb), so Vmin would refuse states arsim flies.
+  ``Envelope.vmin_kcas`` gives it for information;
+- lowest speed of a procedure, kt CAS: the stall speed of the configuration with the
+  lowest Vstall (the landing one), at the mass flown: a procedure fixes no configuration;
+- VMO, kt CAS, and MMO (BADA 3 user manual 3.5; OPF "Flight envelope");
+- maximum altitude, ft: min(hMO, Hmax + Gt max(0, dT - Ctc4) + Gw (m_max - m)), hMO alone
+  when Hmax = 0 (BADA 3 user manual 3.5; pyBADA's ``maxAltitude``);
+- bank, deg: BADA.GPF ``ang_bank_max`` for civil flight in the phase of the
+  configuration (BADA 3 user manual 5.2: 45 deg in climb, cruise and approach, 25 at
+  take-off and landing, 35 in the hold; the nominal bank is 30, 15 at take-off/landing);
+- thrust, N: the required thrust at most the maximum climb thrust (BADA 3 user
+  manual 3.7, the model's ``max_climb_thrust``);
+- longitudinal acceleration, m/s^2: |dV/dt| at most BADA.GPF ``acc_long_max`` (2 ft/s^2
+  for civil flight, BADA 3 user manual 5.1; arsim's own flight limit is 0.6 m/s^2).
+
+OpenAP (``prop.aircraft``) gives VMO, MMO and the ceiling; it has no stall speed, bank or
+acceleration limit, nor a mass or temperature dependent ceiling. For it the lowest speed
+is an estimate of the landing configuration's stall speed at a light mass: the minimum
+touchdown speed of its WRAP kinematic model (ADS-B statistics) divided by 1.3, since a
+landing is flown at least at BADA's Vmin = 1.3 Vstall (taken as kt CAS, no mass
+correction: a permissive bound that refuses only what no mass flies; A320: 122 kt / 1.3
+= 94 kt). The bank and acceleration limits are BADA 3's civil ones above (45 deg,
+2 ft/s^2), used for want of OpenAP's own.
+
+A model this module does not know (a test double) has no envelope: nothing is checked.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass
+from functools import lru_cache
+from typing import TYPE_CHECKING, Literal
+
+from arsim import atmosphere
+from arsim.errors import InputRangeError
+from arsim.performance.bada3 import CONFIG_NAMES
+from arsim.performance.bada3_data import Bada3Coefficients
+from arsim.units import FT, KT
+
+if TYPE_CHECKING:
+    from arsim.airspace import Procedure
+    from arsim.airspace.waypoint import Waypoint
+    from arsim.performance.model import PerformanceModel
+
+CIVIL_MAX_BANK_DEG = 45.0
+"""Maximum bank of civil flight outside take-off, landing and hold, deg (BADA 3 user manual
+5.2, BADA.GPF ``ang_bank_max``): used for OpenAP, which has none."""
+
+CIVIL_MAX_ACCEL = 2.0 * FT
+"""Maximum longitudinal acceleration of civil flight, m/s^2 (2 ft/s^2; BADA 3 user manual 5.1,
+BADA.GPF ``acc_long_max``): used for OpenAP, which has none."""
+
+Quantity = Literal["speed", "altitude", "bank", "thrust", "acceleration"]
+
+
+@dataclass(frozen=True)
+class Violation:
+    """One limit a state crosses: which quantity, and the reason in words (one line)."""
+
+    quantity: Quantity
+    reason: str
+
+
+@dataclass(frozen=True)
+class Envelope:
+    """The flight envelope of one aircraft type in one performance model.
+
+    Speeds kt CAS, altitudes ft, masses kg, bank deg, acceleration m/s^2; ``None`` where
+    the model gives no such limit (see the module docstring).
+    """
+
+    aircraft: str
+    data: str
+    """The model and data, for messages: ``BADA 3 model GA____, demo data``."""
+    reference_mass: float
+    vmo_kcas: float | None
+    mmo: float | None
+    max_alt_ft: float
+    """hMO (BADA) or the ceiling (OpenAP), ft."""
+    vstall_kcas: Mapping[str, float] | None
+    """Stall speed by configuration at the reference mass (BADA 3 OPF), kt CAS."""
+    lowest_kcas: float | None
+    """OpenAP: WRAP's minimum touchdown speed / 1.3, kt CAS (no mass correction)."""
+    max_bank_deg: Mapping[str, float]
+    max_accel: float
+    cv_min: float = 1.3
+    hmax_ft: float = 0.0
+    temp_grad: float = 0.0
+    mass_grad: float = 0.0
+    ctc4: float = 0.0
+    max_mass: float = math.inf
+
+    def stall_kcas(self, config: str, mass: float, load_factor: float = 1.0) -> float | None:
+        """Stall speed of ``config`` at ``mass`` and load factor n_z, kt CAS (BADA 3 3.4)."""
+        if self.vstall_kcas is None:
+            return None
+        return self.vstall_kcas[config] * math.sqrt(mass / self.reference_mass * load_factor)
+
+    def vmin_kcas(self, config: str, mass: float) -> float | None:
+        """BADA's operational minimum speed CVmin Vstall below 15 000 ft, kt CAS (3.5)."""
+        stall = self.stall_kcas(config, mass)
+        return None if stall is None else self.cv_min * stall
+
+    def lowest_speed_kcas(self, mass: float) -> tuple[float, str] | None:
+        """Lowest speed the type flies in any configuration at ``mass``, kt CAS, and why."""
+        if self.vstall_kcas is not None:
+            config = min(self.vstall_kcas, key=lambda c: self.vstall_kcas[c])  # type: ignore[index]
+            stall = self.stall_kcas(config, mass)
+            assert stall is not None
+            return stall, f"stall speed in configuration {config} at {mass:.0f} kg"
+        if self.lowest_kcas is not None:
+            return self.lowest_kcas, "stall speed estimate (OpenAP WRAP touchdown / 1.3)"
+        return None
+
+    def max_altitude_ft(self, mass: float, delta_temp: float = 0.0) -> float:
+        """min(hMO, Hmax + Gt max(0, dT - Ctc4) + Gw (m_max - m)), ft (BADA 3 3.5)."""
+        if self.hmax_ft == 0.0:
+            return self.max_alt_ft
+        gt, gw = min(self.temp_grad, 0.0), max(self.mass_grad, 0.0)
+        h = self.hmax_ft + gt * max(delta_temp - self.ctc4, 0.0) + gw * (self.max_mass - mass)
+        return min(self.max_alt_ft, h)
+
+
+def envelope_of(performance: PerformanceModel) -> Envelope | None:
+    """The envelope of a BADA 3 or OpenAP model; ``None`` for a model of unknown kind."""
+    c = performance.coefficients
+    if isinstance(c, Bada3Coefficients):
+        return Envelope(
+            aircraft=c.aircraft,
+            data=c.model_label(),
+            reference_mass=c.reference_mass,
+            vmo_kcas=c.vmo_kcas,
+            mmo=c.mmo,
+            max_alt_ft=c.max_alt_ft,
+            vstall_kcas=dict(c.vstall_kcas),
+            lowest_kcas=None,
+            max_bank_deg=dict(c.max_bank_deg),
+            max_accel=c.max_accel,
+            cv_min=c.cv_min,
+            hmax_ft=c.hmax_ft,
+            temp_grad=c.temp_grad,
+            mass_grad=c.mass_grad,
+            ctc4=c.ctc[3],
+            max_mass=c.max_mass,
+        )
+    from arsim.performance.openap_model import OpenapAircraft
+
+    if isinstance(c, OpenapAircraft):
+        return Envelope(
+            aircraft=c.aircraft,
+            data=c.model_label(),
+            reference_mass=c.reference_mass,
+            vmo_kcas=c.vmo_kcas,
+            mmo=c.mmo,
+            max_alt_ft=c.max_alt_ft,
+            vstall_kcas=None,
+            lowest_kcas=_wrap_stall_kt(c.aircraft),
+            max_bank_deg=dict.fromkeys(("CR", "IC", "TO", "AP", "LD"), CIVIL_MAX_BANK_DEG),
+            max_accel=CIVIL_MAX_ACCEL,
+        )
+    return None
+
+
+TOUCHDOWN_OVER_STALL = 1.3
+"""Touchdown speed over the landing stall speed, at least (BADA 3 CVmin, user manual 3.5)."""
+
+
+@lru_cache(maxsize=32)
+def _wrap_stall_kt(aircraft: str) -> float | None:
+    """OpenAP WRAP's minimum touchdown speed of ``aircraft`` / 1.3, kt; None if WRAP lacks it."""
+    try:
+        from openap import WRAP
+
+        touchdown = float(WRAP(aircraft).landing_speed()["minimum"])
+        value = touchdown / TOUCHDOWN_OVER_STALL / KT
+    except Exception:  # WRAP raises bare exceptions for a type it has no data for
+        return None
+    return value if math.isfinite(value) and value > 0 else None
+
+
+def _num(value: float) -> str:
+    """A number short enough for one line: 152, 0.00103, 2.98e+304."""
+    if value != 0 and not 1.0 <= abs(value) < 1e6:
+        return f"{value:.3g}"
+    return f"{value:.0f}"
+
+
+# --- speeds -------------------------------------------------------------------------------
+
+
+def cas_from_tas(tas: float, alt: float, delta_temp: float = 0.0) -> float:
+    """Calibrated airspeed, m/s, of ``tas`` (m/s) at pressure altitude ``alt`` (m).
+
+    The compressible relation of BADA 3 user manual 3.1 (eq. 3.1-23/24), as pyBADA's
+    ``tas2Cas``: CAS = sqrt(2/mu p0/rho0 ((1 + p/p0 ((1 + mu/2 rho/p V^2)^(1/mu) - 1))^mu
+    - 1)), mu = (kappa - 1)/kappa.
+    """
+    mu = (atmosphere.KAPPA - 1.0) / atmosphere.KAPPA
+    p = float(atmosphere.pressure(alt))
+    rho = float(atmosphere.density(alt, delta_temp))
+    try:
+        inner = (1.0 + mu / 2.0 * rho / p * tas * tas) ** (1.0 / mu) - 1.0
+        outer = (1.0 + p / atmosphere.P0 * inner) ** mu - 1.0
+    except OverflowError:  # a speed no aircraft flies: above every limit
+        return math.inf
+    return math.sqrt(2.0 / mu * atmosphere.P0 / atmosphere.RHO0 * outer)
+
+
+def mach_from_tas(tas: float, alt: float, delta_temp: float = 0.0) -> float:
+    """Mach number of ``tas`` (m/s) at pressure altitude ``alt`` (m)."""
+    return tas / float(atmosphere.speed_of_sound(alt, delta_temp))
+
+
+# --- a flight state -----------------------------------------------------------------------
+
+
+def state_violations(
+    performance: PerformanceModel,
+    *,
+    tas: float,
+    alt: float,
+    alt_rate: float = 0.0,
+    tas_rate: float = 0.0,
+    mass: float,
+    bank: float = 0.0,
+    delta_temp: float = 0.0,
+) -> list[Violation]:
+    """Every envelope limit the state crosses (SI in: m/s, m, m/s, m/s^2, kg, rad, K).
+
+    In the order a user would fix them: bank, acceleration, altitude, speed, thrust (a
+    steep bank raises the stall speed and a speed-up the thrust, so those come first).
+
+    The configuration is the one Algorithm 1 flies at ``alt_rate`` (CR, IC or AP); empty
+    when the state is inside the envelope or the model has none.
+    """
+    env = envelope_of(performance)
+    if env is None:
+        return []
+    out: list[Violation] = []
+    config = CONFIG_NAMES[int(performance.configuration(alt_rate))]
+    cas_kt = cas_from_tas(tas, alt, delta_temp) / KT
+    speed = f"{_num(tas / KT)} kt TAS ({_num(cas_kt)} kt CAS)"
+    gamma = math.asin(alt_rate / tas)
+    load = math.cos(gamma) / math.cos(bank)
+    max_bank = env.max_bank_deg[config]
+    if abs(math.degrees(bank)) > max_bank:
+        out.append(
+            Violation(
+                "bank",
+                f"{abs(math.degrees(bank)):.3g} deg is beyond the maximum bank {max_bank:g} deg "
+                f"of civil flight in configuration {config} (BADA 3 ang_bank_max; "
+                f"{env.data})",
+            )
+        )
+    if abs(tas_rate) > env.max_accel:
+        out.append(
+            Violation(
+                "acceleration",
+                f"{abs(tas_rate) / KT:.3g} kt/s is beyond the longitudinal acceleration limit "
+                f"{env.max_accel / KT:.2f} kt/s ({env.max_accel / FT:g} ft/s^2, BADA 3 "
+                f"acc_long_max; {env.data})",
+            )
+        )
+    alt_ft = alt / FT
+    ceiling = env.max_altitude_ft(mass, delta_temp)
+    if alt_ft > ceiling:
+        out.append(
+            Violation(
+                "altitude",
+                f"{_num(alt_ft)} ft is above {env.aircraft}'s maximum altitude {ceiling:.0f} ft "
+                f"at {mass:.0f} kg and ISA{delta_temp:+g} K ({env.data})",
+            )
+        )
+    stall = env.stall_kcas(config, mass, load)
+    if stall is not None and cas_kt < stall:
+        out.append(
+            Violation(
+                "speed",
+                f"{speed} is below {env.aircraft}'s stall speed {stall:.0f} kt CAS "
+                f"in configuration {config} at {mass:.0f} kg and load factor {load:.2f} "
+                f"({env.data})",
+            )
+        )
+    elif stall is None and env.lowest_kcas is not None and cas_kt < env.lowest_kcas:
+        out.append(
+            Violation(
+                "speed",
+                f"{speed} is below {env.aircraft}'s stall speed estimate "
+                f"{env.lowest_kcas:.0f} kt CAS (OpenAP WRAP's minimum touchdown speed / 1.3; "
+                f"{env.data})",
+            )
+        )
+    fast = _too_fast(env, tas, alt, delta_temp)
+    if fast:
+        out.append(Violation("speed", f"{speed} {fast}"))
+    thrust = float(performance.thrust(tas, tas_rate, gamma, alt, alt_rate, mass, bank, delta_temp))
+    available = float(performance.max_climb_thrust(alt, tas, delta_temp))
+    if thrust > available:
+        out.append(
+            Violation(
+                "thrust",
+                f"needs {_num(thrust / 1000)} kN of thrust, more than the maximum climb thrust "
+                f"{available / 1000:.0f} kN ({env.data})",
+            )
+        )
+    return out
+
+
+def _too_fast(env: Envelope, tas: float, alt: float, delta_temp: float) -> str | None:
+    """``is above <type>'s VMO ...`` (or MMO) when ``tas`` is, else None."""
+    cas_kt = cas_from_tas(tas, alt, delta_temp) / KT
+    if env.vmo_kcas is not None and cas_kt > env.vmo_kcas:
+        return f"is above {env.aircraft}'s VMO {env.vmo_kcas:.0f} kt CAS ({env.data})"
+    mach = mach_from_tas(tas, alt, delta_temp)
+    if env.mmo is not None and mach > env.mmo:
+        return f"is Mach {mach:.3f}, above {env.aircraft}'s MMO {env.mmo:.3f} ({env.data})"
+    return None
+
+
+# --- a procedure --------------------------------------------------------------------------
+
+
+def flown_waypoints(procedure: Procedure) -> list[Waypoint]:
+    """The waypoints whose speeds and altitudes are flown: approach, MAPt, missed approach.
+
+    Not the runway end (the end of the landing roll, never flown to).
+    """
+    seen: dict[str, Waypoint] = {}
+    for wp in (*procedure.approach, procedure.mapt, *procedure.conventional_missed_approach()):
+        seen.setdefault(wp.name, wp)
+    return list(seen.values())
+
+
+def check_procedure(
+    performance: PerformanceModel,
+    procedure: Procedure,
+    *,
+    mass: float,
+    delta_temp: float = 0.0,
+    waypoints: Iterable[Waypoint] | None = None,
+) -> None:
+    """Every speed and altitude of ``procedure`` is within the type's envelope at ``mass``.
+
+    A waypoint's speed (horizontal, m/s, taken as TAS) is compared as CAS at its own
+    altitude: not below the lowest speed of any configuration
+    (:meth:`Envelope.lowest_speed_kcas`), not above VMO/MMO; its altitude not above the
+    maximum altitude. Raises one :class:`InputRangeError` naming the waypoint, its speed
+    or altitude and the limit, e.g. ``waypoint LOJAS: 240 kt (216 kt CAS at 7000 ft) is
+    above C172's VMO 126 kt CAS (BADA 3 model GA____, demo data)``.
+    """
+    env = envelope_of(performance)
+    if env is None:
+        return
+    lowest = env.lowest_speed_kcas(mass)
+    ceiling = env.max_altitude_ft(mass, delta_temp)
+    for wp in flown_waypoints(procedure) if waypoints is None else waypoints:
+        where = f"waypoint {wp.name}"
+        source = f"procedure {procedure.name}"
+        if not (math.isfinite(wp.speed) and math.isfinite(wp.z) and wp.speed > 0):
+            raise InputRangeError("has no finite positive speed and altitude", source=source,
+                                  field=where)  # fmt: skip
+        alt_ft = wp.z / FT
+        if alt_ft > ceiling:
+            raise InputRangeError(
+                f"{_num(alt_ft)} ft is above {env.aircraft}'s maximum altitude {ceiling:.0f} ft "
+                f"at {mass:.0f} kg ({env.data})",
+                source=source,
+                field=where,
+            )
+        cas_kt = cas_from_tas(wp.speed, wp.z, delta_temp) / KT
+        speed = f"{_num(wp.speed / KT)} kt ({_num(cas_kt)} kt CAS at {alt_ft:.0f} ft)"
+        if lowest is not None and cas_kt < lowest[0]:
+            raise InputRangeError(
+                f"{speed} is below {env.aircraft}'s {lowest[1]}, {lowest[0]:.0f} kt CAS "
+                f"({env.data})",
+                source=source,
+                field=where,
+            )
+        fast = _too_fast(env, wp.speed, wp.z, delta_temp)
+        if fast:
+            raise InputRangeError(f"{speed} {fast}", source=source, field=where)

@@ -29,6 +29,7 @@ from arsim.flight import Fleet, FlightLimits, RouteTable
 from arsim.paths import ReferenceTrajectory
 from arsim.paths.go_around import with_go_around
 from arsim.performance import PerformanceModel, load_performance
+from arsim.performance.envelope import check_procedure
 from arsim.sim.records import RecordBuffer
 from arsim.sim.scenario import Scenario
 from arsim.sim.traffic import ArrivalFlow, arrival_flow
@@ -108,6 +109,9 @@ class Simulation:
                 f"{c.min_mass:.0f}-{c.max_mass:.0f} kg",
                 field="--mass-kg",
             )
+        check_procedure(
+            self.performance, self.procedure, mass=self.mass, delta_temp=sc.delta_temp_k
+        )
         self.policy = policy or make_policy(
             "conventional" if sc.missed_approach == "none" else sc.missed_approach,
             t1_s=sc.t1_s,

@@ -47,7 +47,7 @@ def _refused_and_unchanged(work: Path, *argv: str, words: tuple[str, ...] = ()) 
 def test_export_never_writes_over_the_run_it_reads(work: Path, name: str) -> None:
     target = f"runs/ok/{name}"
     _refused_and_unchanged(work, "export", "runs/ok", "-f", "csv", "-o", target,
-                           words=("--output", "input"))  # fmt: skip
+                           words=("--out", "input"))  # fmt: skip
     _refused_and_unchanged(work, "export", "runs/ok", "-f", "csv", "-o", target, "--force")
 
 
@@ -101,7 +101,7 @@ def test_an_output_that_cannot_be_written_is_refused_at_once(
 ) -> None:
     (work / "f").write_text("a file, not a directory\n")
     before = snapshot(work)
-    arsim(*argv, cwd=work, seconds=5).refused("--o")  # --out or --output, within 5 s
+    arsim(*argv, cwd=work, seconds=5).refused("--out")  # within 5 s
     assert snapshot(work) == before
 
 

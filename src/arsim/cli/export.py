@@ -22,8 +22,9 @@ def export(
     output: Annotated[
         Path | None,
         typer.Option(
-            "--output",
+            "--out",
             "-o",
+            "--output",
             help="File to write (default: DIR/trajectories.<format>; for parquet "
             "DIR/trajectories_latlon.parquet).",
         ),

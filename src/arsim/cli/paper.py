@@ -51,9 +51,9 @@ def _spacings(text: str) -> tuple[float, ...]:
 
 
 def paper(
-    out: Annotated[Path, typer.Option(help="Directory for the table, figures and report.")] = Path(
-        "arsim-paper"
-    ),
+    out: Annotated[
+        Path, typer.Option("--out", "-o", help="Directory for the table, figures and report.")
+    ] = Path("arsim-paper"),
     aircraft: options.Aircraft = "A320",
     performance: Annotated[
         str,

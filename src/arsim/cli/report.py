@@ -14,7 +14,8 @@ from arsim.errors import ArsimUserError
 def report(
     directory: Annotated[Path, typer.Argument(help="An arsim paper or arsim simulate --out DIR.")],
     output: Annotated[
-        Path | None, typer.Option("--output", "-o", help="HTML file (default: DIR/report.html).")
+        Path | None,
+        typer.Option("--out", "-o", "--output", help="HTML file (default: DIR/report.html)."),
     ] = None,
     force: Annotated[bool, typer.Option(help="Overwrite an existing file.")] = False,
 ) -> None:
@@ -27,7 +28,7 @@ def report(
     own = directory / "report.html"
     out = output if output is not None else own
     inputs = [p for p in directory.iterdir() if p.is_file() and p != own]
-    check_output_file(out, "--output", force=force, own=own, inputs=inputs)
+    check_output_file(out, "--out", force=force, own=own, inputs=inputs)
     page = build_report(directory)
     atomic_write_bytes(out, page.encode())
     typer.echo(f"wrote {out}")

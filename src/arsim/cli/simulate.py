@@ -15,7 +15,8 @@ from arsim.units import NM
 
 def simulate(
     out: Annotated[
-        Path, typer.Option("--out", help="Directory for trajectories.parquet and summary.json.")
+        Path,
+        typer.Option("--out", "-o", help="Directory for trajectories.parquet and summary.json."),
     ],
     procedure: Annotated[
         str, typer.Option(help="Bundled procedure name or procedure file.")

@@ -63,7 +63,7 @@ def output_path(directory: Path, fmt: str, out: Path | None = None, *, force: bo
     own = Path(directory) / FORMATS[check_format(fmt)]
     path = own if out is None else Path(out)
     inputs = [Path(directory) / name for name in RUN_FILES]
-    return check_output_file(path, "--output", force=force, own=own, inputs=inputs)
+    return check_output_file(path, "--out", force=force, own=own, inputs=inputs)
 
 
 def export(

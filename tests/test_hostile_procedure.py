@@ -339,3 +339,10 @@ def test_segment_crossing_by_hand() -> None:
     assert flyable.crossing(w["A"], w["B"], w["E"], w["F"]) is None  # collinear, apart
     assert flyable.crossing(w["A"], w["E"], w["B"], w["F"]) == pytest.approx((10.0, 10.0))
     assert flyable.crossing(w["C"], w["D"], w["E"], w["F"]) is None
+
+
+def test_missed_approach_longer_than_two_hours_is_refused(tmp_path: Path) -> None:
+    # 20 circuits of 10-min legs: each 2 * 600 s + 2 pi R / V, about 5.6 h of holding.
+    check(tmp_path, ("leg_time_s: 60.0 ", "leg_time_s: 600 "), ("turns: 1 ", "turns: 20 ")).refused(
+        "missed_approach.holding.turns", "in 20 holding circuits", "at most 2 h"
+    )

@@ -49,6 +49,11 @@ TURN_BANK_DEG = 25.0
 MAX_APPROACH_S = 7200.0
 """Longest approach at its waypoint speeds, first fix to threshold, s (2 h; Malaga: 20 min)."""
 
+MAX_MISSED_APPROACH_S = 7200.0
+"""Longest conventional missed approach, MAPt to the rejoin fix with its holding, s (2 h;
+Malaga: 22 min): beyond, the aircraft diverts; a simulation allows three approaches and
+2 h for every aircraft to land."""
+
 MIN_LEG_M = 1.0
 """Shortest leg, m: two waypoints closer than that give the leg no course."""
 
@@ -426,6 +431,27 @@ def check_missed_approach(p: Procedure) -> None:
     check_turn_room(src, rj_field, course_deg(hold.fix, rejoin), rejoin, nxt, speed)
 
 
+def check_missed_approach_duration(p: Procedure) -> None:
+    """MAPt -> climb-out end -> fix, holding, -> rejoin: sum(L_i / V_i) + n C / V_h <= 2 h, s.
+
+    C is the holding circuit length (m), n its circuits and V_h its speed (m/s).
+    """
+    ma = p.missed_approach
+    hold = ma.holding
+    legs = ((ma.mapt, ma.climb_out_end, ma.climb_out_end.speed), (ma.climb_out_end, hold.fix,
+            hold.speed), (hold.fix, ma.rejoin, ma.rejoin.speed))  # fmt: skip
+    seconds = sum(math.hypot(b.x - a.x, b.y - a.y) / v for a, b, v in legs)
+    holding_s = hold.turns * hold.circuit_length / hold.speed
+    if seconds + holding_s > MAX_MISSED_APPROACH_S:
+        raise ProcedureFileError(
+            f"the missed approach {ma.mapt.name} -> {ma.rejoin.name} takes "
+            f"{(seconds + holding_s) / 3600:.1f} h ({holding_s / 3600:.1f} h of it in "
+            f"{hold.turns} holding circuits); at most {MAX_MISSED_APPROACH_S / 3600:g} h",
+            source=p.source,
+            field="missed_approach.holding.turns" if holding_s > seconds else "missed_approach",
+        )
+
+
 def check_flyable(p: Procedure, spec: ProcedureSpec) -> None:
     """Every rule above, in the order a reader would fix them: the first that fails raises."""
     check_entry(p)
@@ -441,3 +467,4 @@ def check_flyable(p: Procedure, spec: ProcedureSpec) -> None:
     check_duration(p)
     check_climb_out_end(p)
     check_missed_approach(p)
+    check_missed_approach_duration(p)

@@ -13,7 +13,8 @@ def export(
     directory: Annotated[
         Path,
         typer.Argument(
-            help="Output directory of arsim simulate (summary.json, trajectories.parquet)."
+            metavar="DIR",
+            help="Output directory of arsim simulate (summary.json, trajectories.parquet).",
         ),
     ],
     format: Annotated[

@@ -12,7 +12,9 @@ from arsim.errors import ArsimUserError
 
 
 def report(
-    directory: Annotated[Path, typer.Argument(help="An arsim paper or arsim simulate --out DIR.")],
+    directory: Annotated[
+        Path, typer.Argument(metavar="DIR", help="An arsim paper or arsim simulate --out DIR.")
+    ],
     output: Annotated[
         Path | None,
         typer.Option("--out", "-o", "--output", help="HTML file (default: DIR/report.html)."),

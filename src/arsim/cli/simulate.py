@@ -123,6 +123,9 @@ def simulate(
     summary = write_outputs(result, out)
     con = Console()
     con.print(f"wrote {out / 'trajectories.parquet'} and {out / 'summary.json'}")
+    con.print(
+        f"{summary['aircraft_type']} flown with {summary['performance_data']}", soft_wrap=True
+    )
     if plot:
         from arsim.plots.maneuver import save_maneuver
 

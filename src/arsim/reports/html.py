@@ -136,12 +136,18 @@ def maneuver_figures(run: SimulationRun) -> tuple[Any, Any]:
         height=650,
     )
     d3.update_layout(
-        title="3D view",
-        height=650,
+        title="3D view (drag to turn, scroll to zoom)",
+        height=750,
+        margin={"l": 0, "r": 0, "t": 40, "b": 0},
+        legend={"orientation": "h", "y": -0.02},
         scene={
             "xaxis_title": "x east (km)",
             "yaxis_title": "y north (km)",
             "zaxis_title": "altitude (m)",
+            # the approach is 60 km long and 2 km high: flatten z, look from the south-east
+            "aspectmode": "manual",
+            "aspectratio": {"x": 1.4, "y": 1.0, "z": 0.35},
+            "camera": {"eye": {"x": 1.1, "y": -1.6, "z": 0.8}},
         },
     )
     return top, d3
@@ -153,8 +159,12 @@ def savings_figures(table: pd.DataFrame) -> list[Any]:
     figs = []
     for column, title in (("time_saving", "Time savings"), ("fuel_saving", "Fuel savings")):
         fig = go.Figure()
+        none_feasible = []
         for ts, rows in table.groupby("spacing_s"):
             ok = rows[rows.ars_feasible.astype(bool)]
+            if ok.empty:
+                none_feasible.append(f"{ts:g}")
+                continue
             fig.add_trace(
                 go.Scatter(
                     x=ok.aircraft_to_gap,
@@ -170,6 +180,11 @@ def savings_figures(table: pd.DataFrame) -> list[Any]:
             yaxis={"range": [0, 100]},
             height=450,
         )
+        if none_feasible:
+            fig.add_annotation(
+                text=f"no feasible case at Ts = {', '.join(none_feasible)} s (see the table)",
+                xref="paper", yref="paper", x=0, y=-0.22, showarrow=False,
+            )  # fmt: skip
         figs.append(fig)
     return figs
 
@@ -207,11 +222,14 @@ def read_savings(path: Path) -> pd.DataFrame:
 
 
 def build_report(directory: Path) -> str:
-    """The HTML page of an ``arsim paper`` or ``arsim simulate`` output directory."""
+    """The HTML page of an ``arsim paper``, ``arsim simulate`` or ``arsim sweep`` directory."""
+    from arsim.reports import tables
+
     directory = Path(directory)
     if not directory.is_dir():
         raise ArsimUserError(f"{directory} is not a directory", field="DIR")
     sections: list[str] = []
+    runs: list[SimulationRun] = []
     table_path = directory / "savings.csv"
     if table_path.is_file():
         runs = [
@@ -220,48 +238,52 @@ def build_report(directory: Path) -> str:
             if (directory / f"example-{n}").is_dir()
         ]
         table = read_savings(table_path)
+        sections += [
+            "<h2>The paper's claims and what arsim measured</h2>", tables.claims_table(table),
+            "<h2>Every case, MAPt to MAPt</h2>", tables.paper_table(table),
+        ]  # fmt: skip
         sections += [_div(f, f"savings-{i}") for i, f in enumerate(savings_figures(table))]
-        image = directory / "instant_comparison.png"
-        if image.is_file():
-            data = base64.b64encode(image.read_bytes()).decode()
-            sections.append(
-                f'<h2>Instant comparison</h2><img alt="instant comparison" '
-                f'style="max-width:100%" src="data:image/png;base64,{data}">'
-            )
+        sections += _image(directory / "instant_comparison.png", "Instant comparison")
         title = "arsim: the paper's study"
+    elif (directory / "sweep.json").is_file():
+        sections += ["<h2>What the sweep found</h2>", *tables.sweep_tables(directory)]
+        sections += _image(directory / "savings_histogram.png", "Savings")
+        title = f"arsim: sweep {directory.name}"
     else:
         runs = [load_run(directory)]
         title = f"arsim: {runs[0].missed_approach} missed approach"
     for n, run in enumerate(runs):
-        s = run.summary
-        sections.append(
-            f"<h2>{html.escape(run.missed_approach)} missed approach</h2><p>{_facts(s)}</p>"
-        )
+        sections.append(f"<h2>{html.escape(run.missed_approach)} missed approach</h2>")
+        sections.append(tables.run_table(run.summary, n))
         top, d3 = maneuver_figures(run)
         sections += [_div(top, f"top-{n}"), _div(d3, f"view3d-{n}")]
     from plotly.offline import get_plotlyjs
 
+    style = (
+        "body{font-family:sans-serif;max-width:1100px;margin:auto}"
+        "table.data{border-collapse:collapse;margin:1em 0;font-size:0.9em}"
+        "table.data td,table.data th{border:1px solid #ccc;padding:2px 6px;text-align:right}"
+        "table.data td:first-child{text-align:left}"
+    )
     return (
         "<!DOCTYPE html><html><head><meta charset='utf-8'>"
+        "<meta name='generator' content='arsim'>"
         f"<title>{html.escape(title)}</title><script>{get_plotlyjs()}</script>"
-        "<style>body{font-family:sans-serif;max-width:1100px;margin:auto}</style>"
+        f"<style>{style}</style>"
         f"</head><body><h1>{html.escape(title)}</h1>{''.join(sections)}</body></html>"
     )
 
 
+def _image(path: Path, title: str) -> list[str]:
+    """A PNG the command wrote, inline (the page stays self-contained); none if absent."""
+    if not path.is_file():
+        return []
+    data = base64.b64encode(path.read_bytes()).decode()
+    return [
+        f'<h2>{html.escape(title)}</h2><img alt="{html.escape(title.lower())}" '
+        f'style="max-width:100%" src="data:image/png;base64,{data}">'
+    ]
+
+
 def _div(fig: Any, div_id: str) -> str:
     return str(fig.to_html(full_html=False, include_plotlyjs=False, div_id=div_id))
-
-
-def _facts(summary: dict[str, Any]) -> str:
-    parts = [
-        f"performance: {summary.get('performance_data', '?')}",
-        f"spacing {summary.get('spacing_s')} s",
-        f"{summary.get('aircraft_to_gap')} aircraft to the gap",
-    ]
-    if summary.get("mapt_to_mapt_s") is not None:
-        parts.append(
-            f"MAPt to MAPt {summary['mapt_to_mapt_s']:.0f} s, "
-            f"{summary['mapt_to_mapt_fuel_kg']:.0f} kg fuel"
-        )
-    return html.escape("; ".join(parts))

@@ -1,0 +1,163 @@
+"""The numbers of the HTML report as tables: the study's savings, the paper's claims beside
+what was measured, one run's summary, a sweep's distributions and sensitivity.
+
+Everything here reads what a command wrote (savings.csv, summary.json, sensitivity.csv)
+and formats it; nothing is computed again. Text is escaped; missing values read "-".
+"""
+
+from __future__ import annotations
+
+import html
+import json
+import math
+from collections.abc import Iterable, Sequence
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+
+from arsim.errors import ArsimUserError
+
+
+def html_table(headers: Sequence[str], rows: Iterable[Sequence[Any]], *, table_id: str) -> str:
+    """An HTML table of ``rows`` under ``headers``, every cell escaped."""
+    head = "".join(f"<th>{html.escape(str(h))}</th>" for h in headers)
+    body = "".join(
+        "<tr>" + "".join(f"<td>{html.escape(_cell(c))}</td>" for c in row) + "</tr>" for row in rows
+    )
+    return (
+        f'<table class="data" id="{table_id}"><thead><tr>{head}</tr></thead>'
+        f"<tbody>{body}</tbody></table>"
+    )
+
+
+def _cell(value: Any) -> str:
+    if value is None or (isinstance(value, float) and math.isnan(value)):
+        return "-"
+    return str(value)
+
+
+def _pct(value: Any) -> str:
+    return "-" if value is None or pd.isna(value) else f"{100 * float(value):.0f} %"
+
+
+def _num(value: Any, fmt: str = ".0f") -> str:
+    return "-" if value is None or pd.isna(value) else format(float(value), fmt)
+
+
+def paper_table(table: pd.DataFrame) -> str:
+    """One row per (Ts, k): feasibility, MAPt-to-MAPt time and fuel of both, the savings, and
+    the reason when ARS could not reinject."""
+    rows = []
+    for r in table.sort_values(["spacing_s", "aircraft_to_gap"]).itertuples():
+        feasible = bool(r.ars_feasible)
+        reason = "" if feasible else str(getattr(r, "fallback_reason", "") or "")
+        rows.append(
+            (
+                f"{r.spacing_s:g}", int(r.aircraft_to_gap),
+                "feasible" if feasible else "infeasible",
+                _num(getattr(r, "conventional_time_s", None)),
+                _num(getattr(r, "ars_time_s", None)), _pct(r.time_saving),
+                _num(getattr(r, "conventional_fuel_kg", None)),
+                _num(getattr(r, "ars_fuel_kg", None)), _pct(r.fuel_saving),
+                _num(getattr(r, "fuel_saved_kg", None)), reason or "-",
+            )
+        )  # fmt: skip
+    headers = (
+        "Ts (s)", "k", "ARS", "conventional (s)", "ARS (s)", "time saving",
+        "conventional fuel (kg)", "ARS fuel (kg)", "fuel saving", "fuel saved (kg)",
+        "why not (infeasible)",
+    )  # fmt: skip
+    return html_table(headers, rows, table_id="savings-table")
+
+
+def claims_table(table: pd.DataFrame) -> str:
+    """The paper's claims, what arsim measured, and whether they agree."""
+    from arsim.experiments.report import claims
+
+    verdict = {True: "agrees", False: "differs", None: "not comparable"}
+    rows = [(c["claim"], c["paper"], c["arsim"], verdict[c["agrees"]]) for c in claims(table)]
+    return html_table(("claim", "paper", "arsim", "verdict"), rows, table_id="claims-table")
+
+
+def run_table(summary: dict[str, Any], n: int = 0) -> str:
+    """One run's summary: what was asked and flown, MAPt to MAPt, fuel, CO2, separation."""
+    sep = summary.get("separation") or {}
+    conflicts = sep.get("conflicts") if isinstance(sep, dict) else None
+    landed = summary.get("landed") or {}
+    rein = summary.get("reinjection") or {}
+    rows = [
+        ("procedure", summary.get("procedure")),
+        ("aircraft", summary.get("aircraft_type")),
+        ("performance data", summary.get("performance_data")),
+        ("spacing Ts (s)", summary.get("spacing_s")),
+        ("aircraft to the gap (k)", summary.get("aircraft_to_gap")),
+        ("missed approach requested", summary.get("missed_approach")),
+        ("missed approach flown", summary.get("missed_approach_flown")),
+        ("MAPt to MAPt (s)", _num(summary.get("mapt_to_mapt_s"))),
+        ("MAPt to MAPt fuel (kg)", _num(summary.get("mapt_to_mapt_fuel_kg"))),
+        ("CO2 (kg)", _num(summary.get("co2_kg"))),
+        ("cleared waypoints", " ".join(str(w) for w in summary.get("clearance") or []) or None),
+        ("ARS maneuver", rein.get("maneuver_name") if isinstance(rein, dict) else None),
+        ("why not ARS", summary.get("fallback_reason")),
+        ("landed", f"{len(landed)} of {summary.get('n_aircraft', '-')}"),
+        ("separation conflicts", None if conflicts is None else len(conflicts)),
+    ]  # fmt: skip
+    return html_table(("", ""), rows, table_id=f"run-table-{n}")
+
+
+def sweep_tables(directory: Path) -> list[str]:
+    """A sweep's summary (cases, feasibility, savings percentiles, fallback codes) and its
+    sensitivity table, from the files ``arsim sweep`` and ``sweep-summary`` wrote."""
+    path = directory / "summary.json"
+    try:
+        summary = json.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise ArsimUserError(
+            "has no summary.json yet: run arsim sweep-summary on it first", source=str(directory)
+        ) from None
+    except (OSError, ValueError) as exc:
+        raise ArsimUserError(f"cannot be read as JSON: {exc}", source=str(path)) from None
+    if not isinstance(summary, dict):
+        raise ArsimUserError("is not a JSON object", source=str(path))
+    rows: list[tuple[Any, ...]] = []
+    for key in ("expected_cases", "cases", "failed", "ars_feasible", "feasible_fraction"):
+        if key in summary and not isinstance(summary[key], dict | list):
+            value = summary[key]
+            rows.append((key.replace("_", " "), _pct(value) if "fraction" in key else value))
+    for key in ("time_saving", "fuel_saving", "fuel_saved_kg", "co2_saved_kg"):
+        stats = summary.get(key)
+        if isinstance(stats, dict):
+            show = _pct if "saving" in key and "kg" not in key else _num
+            rows.append((
+                key.replace("_", " "),
+                f"median {show(stats.get('median'))} (5-95 %: {show(stats.get('p5'))} - "
+                f"{show(stats.get('p95'))})",
+            ))  # fmt: skip
+    codes = summary.get("fallback_codes")
+    if isinstance(codes, dict) and codes:
+        rows.append(("why not ARS", ", ".join(f"{k}: {v}" for k, v in codes.items())))
+    missing = summary.get("missing_chunks")
+    if missing:
+        rows.append(("missing chunks", ", ".join(str(m) for m in missing)))
+    out = [html_table(("", ""), rows, table_id="sweep-table")]
+    sensitivity = directory / "sensitivity.csv"
+    if sensitivity.is_file():
+        try:
+            table = pd.read_csv(sensitivity)
+        except (pd.errors.EmptyDataError, pd.errors.ParserError, UnicodeDecodeError):
+            raise ArsimUserError("cannot be read as a table", source=str(sensitivity)) from None
+        out.append(
+            html_table(
+                list(table.columns),
+                (tuple(_fmt(v) for v in row) for row in table.itertuples(index=False)),
+                table_id="sensitivity-table",
+            )
+        )
+    return out
+
+
+def _fmt(value: Any) -> str:
+    if isinstance(value, float):
+        return "-" if math.isnan(value) else f"{value:.3g}"
+    return str(value)

@@ -10,9 +10,11 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pandas as pd
 
 from arsim.atomic import atomic_write
+from arsim.plots.labels import Label, place_labels
 from arsim.rundir import GHOST_ID
 from arsim.sim.engine import SimulationResult
 from arsim.sim.summary import trajectories
@@ -27,11 +29,9 @@ def maneuver_axes(ax: Any, result: SimulationResult, records: pd.DataFrame | Non
     approach = result.procedure.approach_from(p.entry.name, include_mapt=True)
     xs = [w.x / 1e3 for w in approach]
     ys = [w.y / 1e3 for w in approach]
-    ax.plot(xs, ys, "-", color="tab:blue", lw=1.5, label="approach")
-    for w in approach:
-        ax.annotate(
-            w.name, (w.x / 1e3, w.y / 1e3), fontsize=7, xytext=(3, 3), textcoords="offset points"
-        )
+    ax.plot(xs, ys, "-", color="tab:blue", lw=2.5, alpha=0.45, label="approach", zorder=1)
+    labels = [Label(w.name, w.x / 1e3, w.y / 1e3, {"fontsize": 7}) for w in approach]
+    avoid: list[Any] = [np.column_stack([xs, ys])]
     rwy = p.runway
     ax.plot(
         [rwy.threshold.x / 1e3, rwy.end.x / 1e3],
@@ -52,6 +52,7 @@ def maneuver_axes(ax: Any, result: SimulationResult, records: pd.DataFrame | Non
             lw=1.6,
             label=f"aircraft {sc.missed_index}, {sc.missed_approach} missed approach",
         )
+        avoid.append(np.column_stack([after.x_m / 1e3, after.y_m / 1e3]))
         m = p.mapt
         ax.plot(m.x / 1e3, m.y / 1e3, "x", color="tab:red", ms=8, label="MAPt")
     clearance = result.clearance
@@ -65,15 +66,10 @@ def maneuver_axes(ax: Any, result: SimulationResult, records: pd.DataFrame | Non
             ms=7,
             label="ARS waypoints",
         )
-        for w in wps:
-            ax.annotate(
-                w["name"],
-                (w["x_m"] / 1e3, w["y_m"] / 1e3),
-                fontsize=8,
-                color="tab:green",
-                xytext=(4, -10),
-                textcoords="offset points",
-            )
+        labels += [
+            Label(w["name"], w["x_m"] / 1e3, w["y_m"] / 1e3, {"fontsize": 8, "color": "tab:green"})
+            for w in wps
+        ]
         ghost = df[df.aircraft == GHOST_ID]
         ax.plot(
             ghost.x_m / 1e3,
@@ -82,7 +78,10 @@ def maneuver_axes(ax: Any, result: SimulationResult, records: pd.DataFrame | Non
             color="tab:gray",
             lw=1.2,
             label="ghost (the slot taken)",
+            zorder=3,
         )
+        t_join = clearance.details.get("predicted_arrival_s")
+        _mark(ax, ghost, result.missed_at[0] if result.missed_at else None, t_join, "tab:gray")
         gap = clearance.details["gap"]
         for role in ("leader", "follower"):
             j = gap.get(role)
@@ -90,19 +89,31 @@ def maneuver_axes(ax: Any, result: SimulationResult, records: pd.DataFrame | Non
                 continue
             t0 = result.missed_at[0] if result.missed_at is not None else -float("inf")
             track = df[(df.aircraft == j) & (df.t_s >= t0)]
+            color = "tab:orange" if role == "leader" else "tab:purple"
             ax.plot(
-                track.x_m / 1e3,
-                track.y_m / 1e3,
-                "-",
-                lw=0.8,
-                color="tab:orange" if role == "leader" else "tab:purple",
+                track.x_m / 1e3, track.y_m / 1e3, "-", lw=1.0, color=color, zorder=3,
                 label=f"gap {role} (aircraft {j})",
-            )
+            )  # fmt: skip
+            _mark(ax, track, t0, t_join, color)
     ax.set_xlabel("x east (km)")
     ax.set_ylabel("y north (km)")
     ax.set_aspect("equal")
     ax.grid(True, lw=0.3)
+    ax.plot([], [], "^", color="black", ms=6, label="at the missed approach (hollow: at the join)")
     ax.legend(fontsize=7, loc="best")
+    place_labels(ax, labels, avoid)
+
+
+def _mark(ax: Any, track: pd.DataFrame, t0: float | None, t_join: float | None, color: str) -> None:
+    """Where an aircraft (or the ghost) is at the missed approach (filled triangle) and when
+    the aborting aircraft joins (hollow triangle): the gap as ATC saw it, then as it closed."""
+    for t, face in ((t0, color), (t_join, "white")):
+        if t is None or track.empty:
+            continue
+        i = int(np.argmin(np.abs(track.t_s.to_numpy() - t)))
+        row = track.iloc[i]
+        if abs(float(row.t_s) - t) <= 2.0:
+            ax.plot(row.x_m / 1e3, row.y_m / 1e3, "^", ms=7, mec=color, mfc=face, zorder=4)
 
 
 def maneuver_figure(result: SimulationResult, records: pd.DataFrame | None = None) -> Any:

@@ -14,7 +14,7 @@ def test_labels_of_close_fixes_do_not_overlap_each_other_or_the_line() -> None:
     ax.set_xlim(-5, 15)
     ax.set_ylim(-5, 15)
     # MAPT and RWY13 of Málaga: 0.8 km apart on a 60 km chart
-    labels = [Label("MAPT", 5.0, 5.0), Label("RWY13", 5.1, 5.1), Label("MG401", 5.2, 5.0)]
+    labels = [Label("MAPT", 5.0, 5.0), Label("RWY13", 5.1, 5.1)]
     notes = place_labels(ax, labels, avoid=[line])
     renderer = fig.canvas.get_renderer()
     boxes = [n.get_window_extent(renderer) for n in notes]

@@ -1,5 +1,6 @@
 """Labels that do not collide: each goes to the first of eight offsets around its point
-whose box overlaps no label already placed and no drawn point of the lines to avoid.
+whose box overlaps no label already placed and no drawn point of the lines to avoid (or,
+if none is free, to the offset that collides least).
 
 Greedy and in display coordinates (pixels), after the figure's layout is fixed: good
 enough for a dozen fix names on a procedure chart, which is what it is for.
@@ -30,8 +31,9 @@ class Label:
 def place_labels(ax: Any, labels: Sequence[Label], avoid: Sequence[Any] = ()) -> list[Any]:
     """Annotate ``labels`` on ``ax``, each at the first offset that collides with nothing.
 
-    ``avoid``: (N, 2) arrays of data points (tracks, legs) the labels should not cover.
-    Returns the annotations. When every offset collides the first is used.
+        ``avoid``: (N, 2) arrays of data points (tracks, legs) the labels should not cover.
+        Returns the annotations. When every offset collides, the one that collides least (other
+    labels first, then the lines) is used.
     """
     fig = ax.figure
     if not hasattr(fig.canvas, "get_renderer"):  # a bare Figure(): give it an Agg canvas
@@ -46,26 +48,25 @@ def place_labels(ax: Any, labels: Sequence[Label], avoid: Sequence[Any] = ()) ->
     taken: list[Any] = []
     out = []
     for label in labels:
-        chosen = None
+        best: tuple[float, Any] | None = None
         for dx, dy in OFFSETS_PT:
             ha = "right" if dx < 0 else ("center" if dx == 0 else "left")
             note = ax.annotate(
                 label.text, (label.x, label.y), xytext=(dx, dy), textcoords="offset points",
                 ha=ha, **label.style,
             )  # fmt: skip
-            box = note.get_window_extent(renderer).expanded(1.05, 1.1)
-            if not _collides(box, taken, points):
-                chosen = note
+            cost = _cost(note.get_window_extent(renderer).expanded(1.05, 1.1), taken, points)
+            if best is None or cost < best[0]:
+                if best is not None:
+                    best[1].remove()
+                best = (cost, note)
+            else:
+                note.remove()
+            if cost == 0:
                 break
-            note.remove()
-        if chosen is None:
-            dx, dy = OFFSETS_PT[0]
-            chosen = ax.annotate(
-                label.text, (label.x, label.y), xytext=(dx, dy), textcoords="offset points",
-                **label.style,
-            )  # fmt: skip
-        taken.append(chosen.get_window_extent(renderer))
-        out.append(chosen)
+        assert best is not None
+        taken.append(best[1].get_window_extent(renderer))
+        out.append(best[1])
     return out
 
 
@@ -80,13 +81,13 @@ def _dense(line: np.ndarray, step_px: float = 3.0) -> np.ndarray:
     return np.vstack(parts)
 
 
-def _collides(box: Any, taken: list[Any], points: np.ndarray) -> bool:
-    if any(box.overlaps(other) for other in taken):
-        return True
+def _cost(box: Any, taken: list[Any], points: np.ndarray) -> float:
+    """How badly a label's box collides: a label overlapped costs more than a line covered."""
+    labels = sum(box.overlaps(other) for other in taken)
     if points.size == 0:
-        return False
+        return float(1000 * labels)
     inside = (
         (points[:, 0] >= box.x0) & (points[:, 0] <= box.x1)
         & (points[:, 1] >= box.y0) & (points[:, 1] <= box.y1)
     )  # fmt: skip
-    return bool(inside.any())
+    return float(1000 * labels + inside.sum())

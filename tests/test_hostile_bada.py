@@ -19,7 +19,6 @@ from dataclasses import replace
 from pathlib import Path
 
 import pytest
-from hostile import arsim, snapshot
 
 from arsim.airspace import load_procedure
 from arsim.bounds import MAX_INPUT_FILE_BYTES
@@ -34,6 +33,7 @@ from arsim.performance.envelope import (
     state_violations,
 )
 from arsim.units import FT, KT
+from hostile import arsim, snapshot
 
 FUEL = ("fuel", "--tas-kt", "230", "--alt-ft", "3000")
 
@@ -408,7 +408,7 @@ def test_cas_equals_pybada_tas2cas() -> None:
 
     for alt in (0.0, 1500.0, 9000.0, 12000.0):
         for dt in (-20.0, 0.0, 30.0):
-            theta, delta, sigma = atm.atmosphereProperties(alt, dt)
+            _, delta, sigma = atm.atmosphereProperties(alt, dt)
             for tas in (40.0, 120.0, 250.0):
                 expected = atm.tas2Cas(tas, delta, sigma)
                 assert cas_from_tas(tas, alt, dt) == pytest.approx(expected, rel=1e-6)
@@ -503,7 +503,7 @@ def test_procedure_below_stall_or_above_ceiling_names_the_waypoint(
                        "maximum altitude 37000 ft"):  # fmt: skip
         check_procedure(a320, proc, mass=58000.0, waypoints=high)
     fast = [replace(proc.entry, speed=400.0 * KT)]
-    with pytest.raises(InputRangeError, match="waypoint LOJAS: 400 kt .* above A320's VMO"):
+    with pytest.raises(InputRangeError, match=r"waypoint LOJAS: 400 kt .* above A320.s VMO"):
         check_procedure(a320, proc, mass=58000.0, waypoints=fast)
 
 

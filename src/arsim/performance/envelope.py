@@ -12,10 +12,12 @@ The limits, with their units and sources:
   3.4, mass correction of the OPF's Vstall; n_z = cos(gamma) / cos(bank), the load
   factor of the lift equation). This is BADA's *certified* lower bound (pyBADA's
   ``VMin(envelopeType="CERTIFIED")``), not the operational Vmin = CVmin Vstall
-  (CVmin = 1.3, take-off 1.2; BADA 3 user manual 3.5): the paper's Algorithm 1 flies
-  the clean polar in level flight and the IC polar in the climb below that Vmin (160 kt
-  at 5000 ft, the README's 160 kt climb), so Vmin would refuse states arsim flies.
-  ``Envelope.vmin_kcas`` gives it for information;
+  (CVmin = 1.3, take-off 1.2; BADA 3 user manual 3.5), because the configuration here
+  is Algorithm 1's (CR level, IC climbing, AP descending), not one a pilot would set:
+  Vmin would refuse the README's 160 kt climb (IC: Vmin 170 kt CAS at 58 t) and the
+  paper's 140 kt final (AP: Vmin 150 kt). Even the stall speed refuses the paper's
+  160 kt level leg at 5000 ft (149 kt CAS, clean stall 152 kt): a procedure is checked
+  against the landing configuration instead (below). ``Envelope.vmin_kcas`` gives Vmin;
 - lowest speed of a procedure, kt CAS: the stall speed of the configuration with the
   lowest Vstall (the landing one), at the mass flown: a procedure fixes no configuration;
 - VMO, kt CAS, and MMO (BADA 3 user manual 3.5; OPF "Flight envelope");

@@ -12,6 +12,7 @@ from __future__ import annotations
 import itertools
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -19,7 +20,16 @@ import pandas as pd
 from arsim.errors import InputRangeError
 from arsim.performance import AircraftData
 from arsim.sim import Scenario
-from arsim.sweep.spec import WHOLE, Choice, Integers, Normal, Parameters, SweepSpec, Uniform
+from arsim.sweep.spec import (
+    WHOLE,
+    Choice,
+    Integers,
+    Normal,
+    Parameters,
+    SweepSpec,
+    Uniform,
+    out_of_range,
+)
 
 PARAMETERS = tuple(Parameters.model_fields)
 """The case columns that come from the spec's parameters, in their draw order."""
@@ -38,14 +48,42 @@ class Chunk:
         return f"part-{self.index:05d}.parquet"
 
 
+def grid_axes(spec: SweepSpec) -> dict[str, list[float]]:
+    """The parameters given as lists (the grid's axes), in ``PARAMETERS`` order."""
+    params = spec.parameters
+    return {n: v for n in PARAMETERS if isinstance(v := getattr(params, n), list)}
+
+
+def case_count(spec: SweepSpec) -> int:
+    """How many cases the spec has (grid points times draws), without making them."""
+    return math.prod(len(v) for v in grid_axes(spec).values()) * spec.draws
+
+
+def chunk_count(spec: SweepSpec) -> int:
+    """How many chunks (result files) the spec's cases make."""
+    return -(-case_count(spec) // spec.chunk_size)
+
+
+def chunk_cases(spec: SweepSpec, index: int) -> range:
+    """The case numbers of chunk ``index``."""
+    start = index * spec.chunk_size
+    return range(start, min(start + spec.chunk_size, case_count(spec)))
+
+
 def expand(spec: SweepSpec, aircraft: AircraftData | None = None) -> pd.DataFrame:
     """Every case of the spec, one row each (columns ``CASE_COLUMNS``), validated.
 
-    ``aircraft``: the performance model's data, to check each mass against its envelope.
-    A case no scenario can be made of raises :class:`InputRangeError` naming the parameter.
+    ``aircraft``: the performance model's data, to check the masses against its envelope
+    (every mass the spec can draw, before any is drawn). A case no scenario can be made of
+    raises :class:`InputRangeError` naming the parameter and the case.
     """
     params = spec.parameters
-    axes = {n: v for n in PARAMETERS if isinstance(v := getattr(params, n), list)}
+    if aircraft is not None:
+        envelope = f" (the {aircraft.aircraft} envelope)"
+        reason = out_of_range(params.mass_kg, aircraft.min_mass, aircraft.max_mass, "kg", envelope)
+        if reason:
+            raise InputRangeError(reason, field="parameters.mass_kg")
+    axes = grid_axes(spec)
     grid = list(itertools.product(*axes.values())) or [()]
     n_cases = len(grid) * spec.draws
     columns: dict[str, list[float]] = {n: [] for n in CASE_COLUMNS}
@@ -78,7 +116,9 @@ def chunks(spec: SweepSpec, cases: pd.DataFrame) -> list[Chunk]:
     ]
 
 
-def scenario(spec: SweepSpec, case: pd.Series, missed_approach: str, procedure: str) -> Scenario:
+def scenario(
+    spec: SweepSpec, case: pd.Series | dict[str, Any], missed_approach: str, procedure: str
+) -> Scenario:
     """The scenario of one case flown with ``missed_approach`` (conventional or ars)."""
     mass = case["mass_kg"]
     return Scenario(
@@ -146,4 +186,10 @@ def _check(spec: SweepSpec, df: pd.DataFrame, aircraft: AircraftData | None) -> 
                 f"{rule}, got {row[name]:g} in case {int(row['case'])}",
                 field=f"parameters.{name}",
             )
-    scenario(spec, df.iloc[0], "ars", spec.procedure)  # the rest of Scenario's checks
+    # The rest of Scenario's checks (the flow's length in time, ...), for every distinct case.
+    distinct = df.drop_duplicates(subset=list(PARAMETERS))
+    for case in distinct.to_dict("records"):
+        try:
+            scenario(spec, case, "ars", spec.procedure)
+        except InputRangeError as exc:
+            raise InputRangeError(f"{exc.reason} in case {case['case']}", field=exc.field) from None

@@ -6,17 +6,32 @@ samples: ``{uniform: [low, high]}``, ``{normal: [mean, sd]}`` (optionally
 ``within: [low, high]``, drawn again until inside), ``{integers: [low, high]}`` (both
 included) or ``{choice: [a, b, ...]}`` (optionally ``weights``). The sweep's cases are
 every grid point times ``draws`` draws. ``arsim sweep init`` writes a commented example.
+
+Everything is bounded before any work (:mod:`arsim.bounds`, the ranges a scenario
+accepts): at most ``MAX_SWEEP_CASES`` cases, and every value a parameter can take, its
+grid values or its distribution's support, within the parameter's range. A normal
+distribution needs ``within`` for that (nothing is clamped silently).
 """
 
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, ValidationError, model_validator
+from pydantic import (
+    BaseModel,
+    BeforeValidator,
+    ConfigDict,
+    Field,
+    ValidationError,
+    ValidationInfo,
+    field_validator,
+    model_validator,
+)
 
-from arsim import specfile
+from arsim import bounds, specfile
 from arsim.errors import ArsimUserError
 
 
@@ -124,6 +139,67 @@ def _parameter(value: Any) -> Any:
 Parameter = Annotated[ParameterValue, BeforeValidator(_parameter)]
 WHOLE = ("aircraft_to_gap", "missed_index")
 """Parameters that are whole numbers."""
+RANGES: dict[str, tuple[float, float, str]] = {
+    "spacing_s": (1.0, bounds.MAX_SPACING_S, "s"),
+    "aircraft_to_gap": (0, bounds.MAX_AIRCRAFT_TO_GAP, ""),
+    "missed_index": (0, bounds.MAX_MISSED_INDEX, ""),
+    "mass_kg": (1.0, 1e6, "kg"),
+    "delta_temp_k": (-bounds.ISA_OFFSET_K, bounds.ISA_OFFSET_K, "K"),
+    "spacing_jitter_s": (0.0, bounds.MAX_SPACING_S, "s"),
+}
+"""(low, high, unit) of each parameter: the ranges a scenario accepts (the mass is also
+checked against the aircraft's envelope, once its data is loaded)."""
+
+
+def _num(value: float) -> str:
+    """A number short enough for one line (no 309-digit integers)."""
+    return f"{value:.6g}"
+
+
+def support(value: ParameterValue | None) -> tuple[float, float] | None:
+    """(lowest, highest) value a parameter can take; None for a normal without ``within``
+    (unbounded) or for no value (the default mass)."""
+    if value is None:
+        return None
+    if isinstance(value, float):
+        return value, value
+    if isinstance(value, list):
+        return min(value), max(value)
+    if isinstance(value, Uniform):
+        return value.uniform
+    if isinstance(value, Normal):
+        return value.within
+    if isinstance(value, Integers):
+        return float(value.integers[0]), float(value.integers[1])
+    return min(value.choice), max(value.choice)
+
+
+def out_of_range(
+    value: ParameterValue | None, low: float, high: float, unit: str, where: str = ""
+) -> str | None:
+    """Why the values ``value`` can take are not all within low..high, or None."""
+    span = f"{_num(low)}..{_num(high)}{f' {unit}' if unit else ''}{where}"
+    if isinstance(value, Normal) and value.within is None:
+        return f"a normal distribution is unbounded: add within: [low, high] inside {span}"
+    reach = support(value)
+    if reach is None:
+        return None
+    bad = [v for v in reach if not (math.isfinite(v) and low <= v <= high)]
+    if not bad:
+        return None
+    shown = _num(bad[0])
+    if isinstance(value, float):
+        return f"must be within {span}, got {shown}"
+    if isinstance(value, list | Choice):
+        return f"must be within {span}, got {shown} among the values"
+    form = (
+        "within"
+        if isinstance(value, Normal)
+        else "uniform"
+        if isinstance(value, Uniform)
+        else "integers"
+    )
+    return f"must be within {span}; {form}: [low, high] reaches {shown}"
 
 
 class Parameters(_Model):
@@ -141,6 +217,15 @@ class Parameters(_Model):
     """ISA temperature offset, K."""
     spacing_jitter_s: Parameter = 0.0
     """Each aircraft enters an extra U(0, J) s after its predecessor, s."""
+
+    @field_validator("*", mode="after")
+    @classmethod
+    def _bounded(cls, value: ParameterValue | None, info: ValidationInfo) -> Any:
+        name = str(info.field_name)
+        reason = out_of_range(value, *RANGES[name])
+        if reason:
+            raise ValueError(reason)
+        return value
 
     @model_validator(mode="after")
     def _whole_numbers(self) -> Parameters:
@@ -177,11 +262,26 @@ class SweepSpec(_Model):
     """Monte Carlo draws per grid point."""
     chunk_size: int = Field(20, ge=1, le=10_000)
     """Cases per chunk: flown as one batch, written as one result file."""
-    dt_s: float = Field(1.0, gt=0, le=1.0)
-    t1_s: float = Field(240.0, ge=0)
-    after_gap: int = Field(3, ge=1)
+    dt_s: float = Field(1.0, ge=bounds.MIN_DT_S, le=1.0)
+    t1_s: float = Field(240.0, ge=0, le=bounds.MAX_T1_S)
+    after_gap: int = Field(3, ge=1, le=bounds.MAX_AFTER_GAP)
     """Aircraft of the flow behind the gap."""
     parameters: Parameters = Field(default_factory=Parameters)
+
+    @model_validator(mode="after")
+    def _few_enough_cases(self) -> SweepSpec:
+        axes = [
+            v for n in Parameters.model_fields if isinstance(v := getattr(self.parameters, n), list)
+        ]
+        cases = math.prod(len(v) for v in axes) * self.draws
+        if cases > bounds.MAX_SWEEP_CASES:
+            grid = " x ".join(str(len(v)) for v in axes)
+            points = f"{grid} grid points times " if axes else ""
+            raise ValueError(
+                f"{points}{self.draws} draws make {_num(float(cases))} cases; at most "
+                f"{bounds.MAX_SWEEP_CASES} (fewer draws or grid values, or several sweeps)"
+            )
+        return self
 
     def fingerprint(self) -> str:
         """The spec as canonical JSON: two specs with the same fingerprint fly the same cases."""
@@ -215,6 +315,7 @@ EXAMPLE = """\
 # ([90, 120, 150]), or a distribution sampled at every draw:
 #   {uniform: [low, high]}     {normal: [mean, sd], within: [low, high]}
 #   {integers: [low, high]}    {choice: [a, b, c], weights: [1, 2, 1]}
+# (a normal needs `within`: every value a parameter can take must be in its range).
 # The cases are every grid point times `draws` draws; every case flies the flow twice,
 # once with the conventional missed approach and once with ARS.
 name: malaga-monte-carlo
@@ -231,7 +332,7 @@ parameters:
   aircraft_to_gap: {integers: [2, 6]}            # k, aircraft between it and the gap
   missed_index: {integers: [0, 4]}               # aircraft landing before the one aborting
   mass_kg: {normal: [58000, 3000], within: [50000, 66000]}
-  delta_temp_k: {normal: [0, 8]}                 # ISA temperature offset, K
+  delta_temp_k: {normal: [0, 8], within: [-40, 40]}  # ISA temperature offset, K
   spacing_jitter_s: 20                           # extra entry spacing U(0, 20) s
 """
 """The commented example ``arsim sweep init`` writes (it runs as it is)."""

@@ -228,7 +228,7 @@ def test_one_case_of_a_sweep_flown_again_alone(
         assert (out / name / "trajectories.parquet").is_file()
     capsys.readouterr()
     assert _cli(["sweep", "case", str(tmp_path / "sweep"), "99", "--out", str(out)]) == 2
-    assert "no finished case 99" in capsys.readouterr().err
+    assert "no case 99" in capsys.readouterr().err
 
 
 def test_relative_paths_of_a_spec_start_from_its_directory(

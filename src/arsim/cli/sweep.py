@@ -6,6 +6,10 @@ runs ``run`` when its first word is not one of its commands.
 
 from __future__ import annotations
 
+import contextlib
+import threading
+import time
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -47,23 +51,105 @@ def run(
         int | None, typer.Option(help="Worker processes of the local cluster (default: cores).")
     ] = None,
 ) -> None:
-    """Fly every case of SPEC.yaml (conventional and ARS) into DIR; rerun to resume."""
+    """Fly every case of SPEC.yaml (conventional and ARS) into DIR; rerun to resume.
+
+    On a terminal a progress bar shows the cases done; otherwise (a log) a line every
+    few seconds says how many, at what rate and when the sweep should end.
+    """
     from arsim.sweep import load_spec, run_sweep
+    from arsim.sweep.runner import SweepInterrupted
 
     spec, base_dir = load_spec(spec_file)
-    err = Console(stderr=True)
-    with options.progress_bar(f"arsim sweep {spec.name}", "cases", err, eta=True) as bar:
-        task = bar.add_task("cases", total=None)
-        results = run_sweep(
-            spec,
-            base_dir,
-            out,
-            scheduler=scheduler,
-            workers=workers,
-            progress=lambda done, total: bar.update(task, completed=done, total=total),
-            source=str(spec_file),
-        )
+    err = Console(stderr=True, highlight=False, soft_wrap=True)
+    try:
+        with _progress(f"arsim sweep {spec.name}", err) as progress:
+            results = run_sweep(
+                spec,
+                base_dir,
+                out,
+                scheduler=scheduler,
+                workers=workers,
+                progress=progress,
+                source=str(spec_file),
+                note=lambda line: err.print(line, markup=False),
+            )
+    except SweepInterrupted as stop:
+        err.print(str(stop), markup=False)
+        raise typer.Exit(130) from None
     _summarize(results, out)
+
+
+PROGRESS_EVERY_S = 5.0
+"""Seconds between the progress lines printed when stderr is not a terminal."""
+
+
+@contextlib.contextmanager
+def _progress(label: str, err: Console) -> Iterator[Callable[[int, int], None]]:
+    """``progress(done, total)`` for run_sweep: a bar on a terminal, else timed lines."""
+    if err.is_terminal:
+        with options.progress_bar(label, "cases", err, eta=True) as bar:
+            task = bar.add_task("cases", total=None)
+            yield lambda done, total: bar.update(task, completed=done, total=total)
+        return
+    lines = _ProgressLines(label, err)
+    try:
+        yield lines.update
+    finally:
+        lines.stop()
+
+
+class _ProgressLines:
+    """Every PROGRESS_EVERY_S seconds, one line: cases done of all, rate and ETA."""
+
+    def __init__(self, label: str, err: Console):
+        self.label, self.err = label, err
+        self.done = self.total = self.first = -1
+        self.started = time.monotonic()
+        self.lock = threading.Lock()
+        self.stopped = threading.Event()
+        self.thread = threading.Thread(target=self._run, name="arsim-progress", daemon=True)
+        self.thread.start()
+
+    def update(self, done: int, total: int) -> None:
+        with self.lock:
+            if self.first < 0:  # the cases already done when this run began
+                self.first, self.started = done, time.monotonic()
+            self.done, self.total = done, total
+
+    def stop(self) -> None:
+        self.stopped.set()
+        self.thread.join()
+
+    def _run(self) -> None:
+        from arsim.sweep.runner import block_sigint_in_this_thread
+
+        block_sigint_in_this_thread()
+        while not self.stopped.wait(PROGRESS_EVERY_S):
+            line = self.line()
+            if line:
+                self.err.print(line, markup=False)
+
+    def line(self) -> str | None:
+        with self.lock:
+            done, total, first = self.done, self.total, self.first
+            elapsed = time.monotonic() - self.started
+        if total < 0 or done >= total:
+            return None
+        rate = (done - first) / elapsed if elapsed > 0 else 0.0
+        head = f"{self.label}: {done} of {total} cases ({100 * done / total:.0f} %)"
+        if rate <= 0:
+            return f"{head}, {_duration(elapsed)} in, rate and ETA after the first chunk"
+        return f"{head}, {rate:.3g} cases/s, ETA {_duration((total - done) / rate)}"
+
+
+def _duration(seconds: float) -> str:
+    """``42 s``, ``7 min 5 s``, ``3 h 20 min``."""
+    s = round(seconds)
+    if s < 60:
+        return f"{s} s"
+    if s < 3600:
+        return f"{s // 60} min {s % 60} s"
+    return f"{s // 3600} h {s % 3600 // 60} min"
 
 
 @app.command("init")
@@ -95,21 +181,13 @@ def case(
     """Fly one case of a sweep again, alone, with its trajectories and summaries."""
     from arsim import __version__
     from arsim.sim import Batch, write_outputs
-    from arsim.sweep import read_results
     from arsim.sweep.chunk import simulations
-    from arsim.sweep.dataset import stored_spec
+    from arsim.sweep.dataset import read_case, stored_spec
 
     if not directory.is_dir():
         raise ArsimUserError(f"{directory} is not a directory", field="DIR")
     spec, base_dir, version = stored_spec(directory)
-    results = read_results(directory)
-    row = results[results["case"] == number]
-    if row.empty:
-        raise ArsimUserError(
-            f"no finished case {number} in {directory} "
-            f"(cases {results['case'].min()}-{results['case'].max()})",
-            field="CASE",
-        )
+    row = read_case(directory, number)
     if out.exists() and not out.is_dir():
         raise ArsimUserError(f"{out} exists and is not a directory", field="--out")
     sims = simulations(spec, base_dir, row.reset_index(drop=True), stop_on_fallback=False)
@@ -136,7 +214,10 @@ def _seconds(value: float | None) -> str:
 def sweep_summary(
     directory: Annotated[Path, typer.Argument(metavar="DIR", help="An arsim sweep --out DIR.")],
 ) -> None:
-    """Distributions of the savings, a histogram and a sensitivity table of a sweep's DIR."""
+    """Distributions of the savings, a histogram and a sensitivity table of a sweep's DIR.
+
+    Of an unfinished sweep: of the cases flown so far, and it says which chunks are missing.
+    """
     from arsim.sweep import read_results
 
     if not directory.is_dir():
@@ -146,14 +227,24 @@ def sweep_summary(
 
 def _summarize(results: Any, out: Path) -> None:
     """Write DIR/summary.* and print the headline figures."""
+    from arsim.sweep.dataset import completeness, stored_spec
     from arsim.sweep.summary import summarize_sweep, write_summary
 
-    written = write_summary(results, out)
-    s = summarize_sweep(results)
-    con = Console()
+    held = completeness(out, stored_spec(out)[0])
+    written = write_summary(results, out, held)
+    s = summarize_sweep(results, held)
+    con = Console(soft_wrap=True)
+    if s["complete"]:
+        cases = f"{s['cases']} cases"
+    else:
+        cases = (
+            f"{s['cases']} of {s['cases_expected']} cases "
+            f"(unfinished: {s['missing']}; rerun the sweep to finish it)"
+        )
     con.print(
-        f"{s['cases']} cases, ARS feasible in {s['ars_feasible']} "
-        f"({_pct(s['feasible_fraction'])}), {s['failed']} failed"
+        f"{cases}, ARS feasible in {s['ars_feasible']} "
+        f"({_pct(s['feasible_fraction'])}), {s['failed']} failed",
+        markup=False,
     )
     for key, label in (("time_saving", "time saving"), ("fuel_saving", "fuel saving")):
         d = s[key]

@@ -1,80 +1,221 @@
 """A sweep's result directory: the spec it holds, one Parquet file per finished chunk.
 
 ``DIR/sweep.json`` is the spec (canonical JSON) the results belong to, with the arsim
-version that flew them and the directory the spec's relative paths start from; a rerun
-with another spec or version is refused rather than mixed in.
+version that flew them, the SHA-256 of every file the spec points to (see
+:mod:`arsim.sweep.inputs`) and the directory the spec's relative paths start from; a
+rerun with another spec, version or input file is refused rather than mixed in.
 ``DIR/results/part-NNNNN.parquet`` holds chunk NNNNN's rows, written atomically (a
 temporary file, then a rename), so a file that exists is complete and a killed sweep
-loses at most the chunks it was flying.
-``DIR/results`` reads as one Parquet dataset (``pandas.read_parquet(DIR / "results")``).
+loses at most the chunks it was flying. What is read back is checked: a part that
+cannot be read, or holds other cases than its chunk's, is named (a rerun flies it
+again), and a file in ``DIR/results`` the sweep did not write is refused by name, since
+``DIR/results`` reads as one Parquet dataset (``pandas.read_parquet(DIR / "results")``)
+and would take it in.
 """
 
 from __future__ import annotations
 
 import json
+import re
+from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
+from pydantic import BaseModel, ConfigDict, ValidationError
 
 from arsim import __version__
 from arsim.atomic import atomic_write, atomic_write_bytes
 from arsim.errors import ArsimUserError
-from arsim.sweep.cases import Chunk
-from arsim.sweep.chunk import TEXT_COLUMNS
+from arsim.sweep.cases import Chunk, case_count, chunk_cases, chunk_count
+from arsim.sweep.chunk import RESULT_COLUMNS, TEXT_COLUMNS
+from arsim.sweep.inputs import changed
 from arsim.sweep.spec import SweepSpec
 
 SPEC_FILE = "sweep.json"
 RESULTS = "results"
 PART_GLOB = "part-*.parquet"
+PART_NAME = re.compile(r"part-(\d{5})\.parquet")
+"""The name of a chunk's file (``Chunk.file_name``)."""
 
 
-def prepare(out: Path, spec: SweepSpec, base_dir: Path) -> set[int]:
-    """Create ``out`` for ``spec``'s results, or check it holds them; the chunks finished."""
+class Manifest(BaseModel):
+    """``DIR/sweep.json``, as read back (``inputs`` is None in a directory made before
+    arsim recorded the digests of its input files)."""
+
+    model_config = ConfigDict(extra="ignore")
+
+    arsim_version: str
+    spec: dict[str, Any]
+    base_dir: str
+    inputs: dict[str, str] | None = None
+
+
+@dataclass(frozen=True)
+class Completeness:
+    """How much of a sweep is in its directory."""
+
+    cases: int
+    """Cases in the finished chunks."""
+    total: int
+    """Cases of the spec."""
+    missing: list[int]
+    """The chunks not finished, in order."""
+
+    @property
+    def complete(self) -> bool:
+        return not self.missing
+
+
+def prepare(
+    out: Path,
+    spec: SweepSpec,
+    base_dir: Path,
+    digests: dict[str, str],
+    note: Callable[[str], None] | None = None,
+) -> set[int]:
+    """Create ``out`` for ``spec``'s results, or check it holds them; the chunks finished.
+
+    ``digests``: of the spec's input files now. Nothing is written when ``out`` is
+    refused. A finished chunk whose file is damaged is left out (flown again), with a
+    ``note`` line saying so.
+    """
     if out.exists() and not out.is_dir():
         raise ArsimUserError(f"{out} exists and is not a directory", field="--out")
-    out.mkdir(parents=True, exist_ok=True)
-    (out / RESULTS).mkdir(exist_ok=True)
     stored = out / SPEC_FILE
     wanted = {"arsim_version": __version__, "spec": json.loads(spec.fingerprint())}
+    manifest = {**wanted, "inputs": digests, "base_dir": str(base_dir.resolve())}
     if stored.exists():
         held = _read_json(stored)
-        held = {key: held.get(key) for key in wanted}  # where the spec was is no matter
-        if held != wanted:
-            keys = _differences(held, wanted)
+        same = {key: held.get(key) for key in wanted}  # where the spec was is no matter
+        if same != wanted:
+            keys = _differences(same, wanted)
             differ = f"{', '.join(keys)} differ{'s' if len(keys) == 1 else ''}"
             raise ArsimUserError(
                 f"{out} holds the results of another sweep ({differ}); give another "
                 "directory, or the spec it was made with",
                 field="--out",
             )
-    elif finished(out):
-        raise ArsimUserError(f"{out} holds result files but no {SPEC_FILE}", field="--out")
+        parts = scan(out, spec)
+        held_inputs = held.get("inputs")
+        if not isinstance(held_inputs, dict):
+            if parts:
+                raise ArsimUserError(
+                    f"{out} does not record which procedure and BADA files its "
+                    f"{_cases_in(spec, parts)} cases were flown from (made by an older "
+                    "arsim), so they cannot be resumed safely; give a new --out",
+                    field="--out",
+                )
+            _write_manifest(stored, manifest)  # nothing flown yet: record them now
+        elif names := changed(held_inputs, digests):
+            raise input_changed(out, names, _cases_in(spec, parts), case_count(spec), "began")
     else:
-        data = {**wanted, "base_dir": str(base_dir.resolve())}
-        atomic_write_bytes(stored, (json.dumps(data, indent=2, sort_keys=True) + "\n").encode())
+        if scan(out, spec):
+            raise ArsimUserError(f"{out} holds result files but no {SPEC_FILE}", field="--out")
+        out.mkdir(parents=True, exist_ok=True)
+        _write_manifest(stored, manifest)
+    (out / RESULTS).mkdir(exist_ok=True)
+    parts = scan(out, spec)
     for stale in (out / RESULTS).glob(".part-*.tmp"):  # left by a sweep killed while writing
         stale.unlink(missing_ok=True)
-    return finished(out)
+    good = set()
+    for index, path in parts.items():
+        damage = damaged(path, spec, index)
+        if damage is None:
+            good.add(index)
+        elif note is not None:
+            note(f"{path}: {damage}; flying chunk {index} again")
+    return good
+
+
+def input_changed(out: Path, names: list[str], kept: int, total: int, when: str) -> ArsimUserError:
+    """The error of a sweep whose input files differ from those its cases were flown from."""
+    which = names[0] if len(names) == 1 else f"{names[0]} (and {len(names) - 1} more)"
+    return ArsimUserError(
+        f"{which} changed since this sweep {when}: {kept} of {total} cases in {out} were "
+        f"flown with the old one; restore it to resume, or give a new --out for the new one",
+        source=None,
+    )
 
 
 def stored_spec(out: Path) -> tuple[SweepSpec, Path, str]:
     """The spec of the sweep in ``out``, its base directory and the arsim version it used."""
-    if not (out / SPEC_FILE).is_file():
-        raise ArsimUserError(f"{out} is not a sweep's result directory (no {SPEC_FILE})")
-    data = _read_json(out / SPEC_FILE)
+    manifest = _manifest(out)
     try:
-        spec = SweepSpec.model_validate(data["spec"])
-        return spec, Path(data["base_dir"]), str(data["arsim_version"])
-    except (KeyError, TypeError, ValueError):
+        spec = SweepSpec.model_validate(manifest.spec)
+    except ValidationError:
         raise ArsimUserError("is not a sweep spec", source=str(out / SPEC_FILE)) from None
+    return spec, Path(manifest.base_dir), manifest.arsim_version
 
 
-def finished(out: Path) -> set[int]:
-    """Indices of the chunks whose result file exists."""
-    return {int(p.stem.removeprefix("part-")) for p in (out / RESULTS).glob(PART_GLOB)}
+def scan(out: Path, spec: SweepSpec) -> dict[int, Path]:
+    """The chunk files in ``out/results`` by chunk index; any other file is refused by name.
+
+    Names starting with ``.`` or ``_`` are not part of the Parquet dataset and are
+    passed over (a sweep's temporary files are ``.part-*.tmp``).
+    """
+    n = chunk_count(spec)
+    parts: dict[int, Path] = {}
+    folder = out / RESULTS
+    if not folder.is_dir():
+        return parts
+    for path in sorted(folder.iterdir()):
+        if path.name.startswith((".", "_")):
+            continue
+        match = PART_NAME.fullmatch(path.name)
+        if match and int(match[1]) < n and path.is_file():
+            parts[int(match[1])] = path
+        else:
+            last = f"part-{max(n - 1, 0):05d}.parquet"
+            raise ArsimUserError(
+                "was not written by this sweep (its chunks are part-00000.parquet to "
+                f"{last}); move it out of {folder}, which pandas reads as one dataset",
+                source=str(path),
+            )
+    return parts
+
+
+def completeness(out: Path, spec: SweepSpec) -> Completeness:
+    """How many of the spec's cases are in ``out``, and which chunks are missing."""
+    parts = scan(out, spec)
+    missing = [j for j in range(chunk_count(spec)) if j not in parts]
+    return Completeness(_cases_in(spec, parts), case_count(spec), missing)
+
+
+def damaged(path: Path, spec: SweepSpec, index: int) -> str | None:
+    """Why chunk ``index``'s file at ``path`` cannot be used, or None when it can."""
+    return _load(path, spec, index)[1]
+
+
+def read_part(path: Path, spec: SweepSpec, index: int) -> pd.DataFrame:
+    """Chunk ``index``'s rows from ``path``; a damaged file is one line naming it."""
+    table, damage = _load(path, spec, index)
+    if table is not None:
+        return table.to_pandas()
+    raise ArsimUserError(
+        f"{damage}; rerun the sweep (arsim sweep run SPEC --out {path.parent.parent}) "
+        f"to fly chunk {index} again",
+        source=str(path),
+    )
+
+
+def _load(path: Path, spec: SweepSpec, index: int) -> tuple[pa.Table | None, str | None]:
+    """Chunk ``index``'s file read and checked: (its table, None) or (None, what is wrong)."""
+    try:
+        table = pq.read_table(path)
+    except (pa.ArrowException, OSError, ValueError):
+        return None, "cannot be read as parquet: truncated?"
+    if table.column_names != RESULT_COLUMNS:
+        return None, "is not a sweep result file (other columns)"
+    cases = table.column("case").to_pylist()
+    expected = list(chunk_cases(spec, index))
+    if cases != expected:
+        plural = "s" if len(expected) > 1 else ""
+        return None, f"holds cases {_span(cases)}, chunk {index} is case{plural} {_span(expected)}"
+    return table, None
 
 
 def write_chunk(out: Path, chunk: Chunk, rows: pd.DataFrame) -> Path:
@@ -90,17 +231,64 @@ def write_chunk(out: Path, chunk: Chunk, rows: pd.DataFrame) -> Path:
 
 def read_results(out: Path) -> pd.DataFrame:
     """Every finished case of the sweep in ``out``, in case order (one row per case)."""
-    if not (out / SPEC_FILE).is_file():
-        raise ArsimUserError(f"{out} is not a sweep's result directory (no {SPEC_FILE})")
-    parts = sorted((out / RESULTS).glob(PART_GLOB))
+    spec = stored_spec(out)[0]
+    parts = scan(out, spec)
     if not parts:
         raise ArsimUserError(f"{out} holds no finished chunk yet")
-    df = pd.concat([pd.read_parquet(p) for p in parts], ignore_index=True)
-    if df["case"].duplicated().any():
+    df = pd.concat([read_part(p, spec, j) for j, p in parts.items()], ignore_index=True)
+    if df["case"].duplicated().any():  # cannot be, each file holding its own chunk's cases
         raise ArsimUserError(
             f"{out} holds case {df['case'][df['case'].duplicated()].iloc[0]} twice"
         )
     return df.sort_values("case", kind="stable").reset_index(drop=True)
+
+
+def read_case(out: Path, number: int) -> pd.DataFrame:
+    """The row of case ``number`` of the sweep in ``out`` (reads its chunk's file only)."""
+    spec = stored_spec(out)[0]
+    parts = scan(out, spec)
+    total = case_count(spec)
+    if not 0 <= number < total:
+        raise ArsimUserError(
+            f"no case {number} in {out} (its cases are 0-{total - 1})", field="CASE"
+        )
+    index = number // spec.chunk_size
+    if index not in parts:
+        raise ArsimUserError(
+            f"case {number} is not flown yet in {out} (chunk {index}, "
+            f"{RESULTS}/part-{index:05d}.parquet, is missing); rerun the sweep to finish it",
+            field="CASE",
+        )
+    rows = read_part(parts[index], spec, index)
+    return rows[rows["case"] == number].reset_index(drop=True)
+
+
+def _cases_in(spec: SweepSpec, parts: dict[int, Path]) -> int:
+    return sum(len(chunk_cases(spec, j)) for j in parts)
+
+
+def _span(cases: list[int]) -> str:
+    if not cases:
+        return "none"
+    if cases == list(range(cases[0], cases[0] + len(cases))):
+        return str(cases[0]) if len(cases) == 1 else f"{cases[0]}-{cases[-1]}"
+    return ", ".join(map(str, cases[:5])) + (", ..." if len(cases) > 5 else "")
+
+
+def _manifest(out: Path) -> Manifest:
+    if not (out / SPEC_FILE).is_file():
+        raise ArsimUserError(f"{out} is not a sweep's result directory (no {SPEC_FILE})")
+    try:
+        return Manifest.model_validate(_read_json(out / SPEC_FILE))
+    except ValidationError as exc:
+        where = ".".join(str(p) for p in exc.errors()[0]["loc"])
+        raise ArsimUserError(
+            "is not a sweep's manifest", source=str(out / SPEC_FILE), field=where or None
+        ) from None
+
+
+def _write_manifest(path: Path, data: dict[str, Any]) -> None:
+    atomic_write_bytes(path, (json.dumps(data, indent=2, sort_keys=True) + "\n").encode())
 
 
 def _read_json(path: Path) -> dict[str, Any]:

@@ -12,7 +12,9 @@ from __future__ import annotations
 import hashlib
 import logging
 import os
-from collections.abc import Callable, Iterator
+import signal
+import threading
+from collections.abc import Callable, Generator, Iterator
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
@@ -25,14 +27,26 @@ from arsim.performance import load_performance
 from arsim.sweep import dataset
 from arsim.sweep.cases import Chunk, chunks, expand
 from arsim.sweep.chunk import resolve, run_chunk
+from arsim.sweep.inputs import Inputs, changed, inputs
 from arsim.sweep.spec import SweepSpec
 
 SERIAL = "serial"
 LOCAL = "local"
 
 
-def plan(spec: SweepSpec, base_dir: Path, source: str | None = None) -> list[Chunk]:
-    """Every chunk of the sweep, validated here before any worker starts.
+class SweepInterrupted(KeyboardInterrupt):
+    """Ctrl-C during a sweep: what was kept, for the one line the command prints."""
+
+    def __init__(self, kept: int, total: int, out: Path):
+        super().__init__(kept, total, out)
+        self.kept, self.total, self.out = kept, total, out
+
+    def __str__(self) -> str:
+        return f"interrupted: {self.kept} of {self.total} cases kept in {self.out}; rerun to resume"
+
+
+def plan(spec: SweepSpec, base_dir: Path, source: str | None = None) -> tuple[list[Chunk], Inputs]:
+    """Every chunk of the sweep, validated here before any worker starts, and its inputs.
 
     The aircraft, its data and the procedure must load, and every case must make a
     scenario (its mass within the aircraft's envelope); a mistake names the spec's field.
@@ -42,13 +56,14 @@ def plan(spec: SweepSpec, base_dir: Path, source: str | None = None) -> list[Chu
         performance = load_performance(spec.performance, spec.aircraft, bada_dir)
         load_procedure(procedure)
         cases = expand(spec, performance.coefficients)
+        files = inputs(spec, base_dir, performance.coefficients)
     except ArsimUserError as exc:
         if isinstance(exc, ProcedureFileError) and exc.field is not None:
             raise  # a mistake inside the procedure file: its own file and field
         field = exc.field or ("procedure" if isinstance(exc, ProcedureFileError) else None)
         field = None if field is None else field.removeprefix("--").replace("-", "_")
         raise ArsimUserError(exc.reason, source=source, field=field) from None
-    return chunks(spec, cases)
+    return chunks(spec, cases), files
 
 
 def run_sweep(
@@ -61,6 +76,7 @@ def run_sweep(
     progress: Callable[[int, int], None] | None = None,
     connect_timeout_s: float = 10.0,
     source: str | None = None,
+    note: Callable[[str], None] | None = None,
 ) -> pd.DataFrame:
     """Fly every unfinished chunk of the sweep into ``out``; all its results, case order.
 
@@ -68,7 +84,13 @@ def run_sweep(
     core), ``serial`` (in this process, no Dask), or a Dask scheduler's address.
     ``progress(cases done, cases in all)`` after each chunk, and once at the start.
     ``connect_timeout_s``: how long to try to reach a scheduler given by address;
-    ``source``: the spec's file, for error messages.
+    ``source``: the spec's file, for error messages; ``note(line)``: what the user should
+    know that is not an error (resuming, a damaged chunk flown again).
+
+    The files the spec points to are checked against those the directory's cases were
+    flown from before any work, and again as each chunk lands (a chunk that might have
+    been flown from a file changed meanwhile is not kept). Ctrl-C raises
+    :class:`SweepInterrupted` once the workers are shut down.
     """
     if workers is not None and workers < 1:
         raise ArsimUserError(f"must be 1 or more, got {workers}", field="--workers")
@@ -76,19 +98,39 @@ def run_sweep(
         raise ArsimUserError(
             "sets the size of a local cluster, not of a scheduler's", field="--workers"
         )
-    all_chunks = plan(spec, base_dir, source)
-    done = dataset.prepare(out, spec, base_dir)
+    all_chunks, files = plan(spec, base_dir, source)
+    digests = files.digests()
+    done = dataset.prepare(out, spec, base_dir, digests, note)
     todo = [c for c in all_chunks if c.index not in done]
     total = sum(len(c.cases) for c in all_chunks)
     count = total - sum(len(c.cases) for c in todo)
+    if note and count:
+        note(f"resuming: {count} of {total} cases done in {out}")
     if progress:
         progress(count, total)
-    for chunk, rows in _fly(spec, base_dir, todo, scheduler, workers, connect_timeout_s):
-        dataset.write_chunk(out, chunk, rows)
-        count += len(chunk.cases)
-        if progress:
-            progress(count, total)
+    flights = _fly(spec, base_dir, todo, scheduler, workers, connect_timeout_s)
+    try:
+        for chunk, rows in flights:
+            if names := changed(digests, files.digests()):
+                raise dataset.input_changed(out, names, count, total, "started")
+            dataset.write_chunk(out, chunk, rows)
+            count += len(chunk.cases)
+            if progress:
+                progress(count, total)
+    except KeyboardInterrupt:
+        flights.close()  # shuts the workers down before the line is printed
+        raise SweepInterrupted(_kept(out, spec, count), total, out) from None
+    finally:
+        flights.close()
     return dataset.read_results(out)
+
+
+def _kept(out: Path, spec: SweepSpec, counted: int) -> int:
+    """Cases whose files are in ``out`` (a chunk may have landed as Ctrl-C came)."""
+    try:
+        return dataset.completeness(out, spec).cases
+    except ArsimUserError:
+        return counted
 
 
 def _fly(
@@ -98,7 +140,7 @@ def _fly(
     scheduler: str,
     workers: int | None,
     timeout_s: float,
-) -> Iterator[tuple[Chunk, pd.DataFrame]]:
+) -> Generator[tuple[Chunk, pd.DataFrame], None, None]:
     """(chunk, rows) as each chunk finishes."""
     if not todo:
         return
@@ -126,13 +168,23 @@ def _client(scheduler: str, workers: int | None, timeout_s: float) -> Iterator[A
 
     if scheduler == LOCAL:
         n = workers or os.cpu_count() or 1
-        cluster = LocalCluster(
-            n_workers=n,
-            threads_per_worker=1,
-            processes=True,
-            dashboard_address=None,
-            silence_logs=logging.ERROR,
-        )
+        cluster = None
+        try:
+            with _sigint_ignored():
+                cluster = LocalCluster(
+                    n_workers=n,
+                    threads_per_worker=1,
+                    processes=True,
+                    dashboard_address=None,
+                    # Not even ERROR: a worker busy in a chunk as the cluster shuts down
+                    # (Ctrl-C) logs failed heartbeats with tracebacks; a chunk's own failure
+                    # still comes back to this process through its future.
+                    silence_logs=logging.CRITICAL,
+                )
+        except KeyboardInterrupt:  # from another thread's handler, or a stray one
+            if cluster is not None:
+                cluster.close()
+            raise
         with cluster, Client(cluster) as client:
             yield client
         return
@@ -143,3 +195,28 @@ def _client(scheduler: str, workers: int | None, timeout_s: float) -> Iterator[A
         raise ArsimUserError(f"cannot reach {scheduler}: {reason}", field="--scheduler") from None
     with client:
         yield client
+
+
+@contextmanager
+def _sigint_ignored() -> Iterator[None]:
+    """SIGINT ignored while the local cluster's worker processes start.
+
+    They inherit the disposition, so a Ctrl-C sent to the whole process group (a
+    terminal's) interrupts only this process, which then shuts them down: no worker
+    prints a traceback. A Ctrl-C in the second or two the cluster takes to start is not
+    seen (press it again). Blocking SIGINT instead would hold it, but Dask's threads
+    that start the workers do not inherit this thread's mask.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def block_sigint_in_this_thread() -> None:
+    """For a helper thread: a Ctrl-C is for the main thread (a pending one waits for it)."""
+    signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})

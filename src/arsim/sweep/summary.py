@@ -4,7 +4,9 @@ Input is the sweep's result table (one row per case, ``arsim.sweep.chunk.RESULT_
 A case whose ``error`` is set failed and counts only in ``cases`` and ``failed``; a case
 is feasible when ARS could reinject it (``ars_feasible``), and only feasible cases have
 savings. Savings fractions stay fractions (0..1) in the JSON and the CSV; the Markdown
-report and the figure show them in %.
+report and the figure show them in %. Given how much of the sweep its directory holds
+(:class:`arsim.sweep.dataset.Completeness`), the summary of an unfinished sweep says
+so: N of M cases, and which chunks are missing.
 """
 
 from __future__ import annotations
@@ -24,6 +26,8 @@ from arsim.sweep.cases import PARAMETERS
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
+
+    from arsim.sweep.dataset import Completeness
 
 
 SAVINGS = ("time_saving", "fuel_saving", "fuel_saved_kg", "co2_saved_kg")
@@ -62,13 +66,43 @@ def _codes(counts: dict[str, int]) -> list[str]:
     return [f"- {n} × {code}: {CODES.get(code, '')}" for code, n in counts.items()] or ["none"]
 
 
-def summarize_sweep(results: pd.DataFrame) -> dict[str, Any]:
+def ranges(indices: list[int]) -> list[list[int]]:
+    """[3, 7, 8, 9] -> [[3, 3], [7, 9]]: runs of consecutive numbers, first and last."""
+    out: list[list[int]] = []
+    for i in indices:
+        if out and i == out[-1][1] + 1:
+            out[-1][1] = i
+        else:
+            out.append([i, i])
+    return out
+
+
+def missing_text(runs: list[list[int]], most: int = 8) -> str:
+    """'chunks 3, 7-9 missing' (at most ``most`` runs, then how many more chunks)."""
+    shown = [str(a) if a == b else f"{a}-{b}" for a, b in runs[:most]]
+    rest = sum(b - a + 1 for a, b in runs[most:])
+    n = sum(b - a + 1 for a, b in runs)
+    more = f" and {rest} more" if rest else ""
+    return f"chunk{'s' if n > 1 else ''} {', '.join(shown)}{more} missing"
+
+
+def summarize_sweep(results: pd.DataFrame, held: Completeness | None = None) -> dict[str, Any]:
     """Counts, feasible fraction and savings distributions (fractions, kg) of a sweep, as JSON.
 
     Savings statistics are over feasible cases; ``expected_per_missed_approach`` is the
     mean fuel and CO2 saved (kg) over all non-failed cases, an infeasible case saving 0.
+    ``held``: how much of the sweep the directory holds (``cases_expected``, ``complete``,
+    ``missing_chunks`` as [first, last] runs and ``missing`` in words); without it, the
+    table is taken as the whole sweep.
     """
     df, ok, feasible = _prepare(results)
+    runs = [] if held is None else ranges(held.missing)
+    completeness = {
+        "cases_expected": len(df) if held is None else held.total,
+        "complete": not runs,
+        "missing_chunks": runs,
+        "missing": missing_text(runs) if runs else None,
+    }
     n_ok = int(ok.sum())
     expected = {}
     for col in ("fuel_saved_kg", "co2_saved_kg"):
@@ -77,6 +111,7 @@ def summarize_sweep(results: pd.DataFrame) -> dict[str, Any]:
     reasons = df.loc[ok & ~feasible, "fallback_code"].dropna().astype(str)
     return {
         "cases": len(df),
+        **completeness,
         "failed": int((~ok).sum()),
         "ars_feasible": int(feasible.sum()),
         "feasible_fraction": float(feasible.sum() / n_ok) if n_ok else None,
@@ -175,12 +210,22 @@ def _fmt(value: Any, digits: int = 1, scale: float = 1.0) -> str:
 def summary_markdown(summary: dict[str, Any], table: pd.DataFrame) -> str:
     """A Markdown report of a sweep's summary (savings in % and kg) and sensitivity table."""
     s = summary
+    unfinished = not s.get("complete", True)
+    cases = f"{s['cases']} of {s['cases_expected']}" if unfinished else f"{s['cases']}"
     lines = [
         "# Sweep summary",
         "",
-        f"{s['cases']} cases, {s['failed']} failed, {s['ars_feasible']} ARS feasible "
+        f"{cases} cases, {s['failed']} failed, {s['ars_feasible']} ARS feasible "
         f"(feasible fraction {_fmt(s['feasible_fraction'], 1, 100.0)} %).",
         "",
+    ]
+    if unfinished:
+        lines += [
+            f"**The sweep is unfinished**: {s['missing']}. These figures are of the "
+            "cases flown so far; rerun the sweep to finish it.",
+            "",
+        ]
+    lines += [
         "| saving (feasible cases) | median | 5 % | 95 % | mean |",
         "|---|---:|---:|---:|---:|",
     ]
@@ -216,10 +261,12 @@ def summary_markdown(summary: dict[str, Any], table: pd.DataFrame) -> str:
     return "\n".join(lines) + "\n"
 
 
-def write_summary(results: pd.DataFrame, out_dir: Path) -> list[Path]:
+def write_summary(
+    results: pd.DataFrame, out_dir: Path, held: Completeness | None = None
+) -> list[Path]:
     """Write summary.json, summary.md, sensitivity.csv and savings_histogram.png/.pdf."""
     out_dir.mkdir(parents=True, exist_ok=True)
-    summary = summarize_sweep(results)
+    summary = summarize_sweep(results, held)
     table = sensitivity(results)
     text = json.dumps(summary, indent=2, allow_nan=False, ensure_ascii=False) + "\n"
     paths = [

@@ -1,0 +1,75 @@
+"""The files a sweep's cases are flown from, and their digests.
+
+A result directory records the SHA-256 of every file its spec points to: the procedure
+(a file, or the bundled procedure's text) and, for BADA 3, the files pyBADA reads for
+the aircraft (synonym file, GPF, the model's OPF/APF or XML), from the spec's
+``bada_dir`` or pyBADA's demo data. A rerun whose files differ from the recorded ones
+is refused rather than mixed in: the spec's text alone does not say what was flown.
+Files are named as the spec names them (``proc.yaml``, ``my-bada/J2M___.OPF``), so a
+sweep whose spec and files move together still resumes.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from dataclasses import dataclass
+from pathlib import Path
+
+from arsim.airspace import bundled_text
+from arsim.errors import ArsimUserError
+from arsim.performance import AircraftData
+from arsim.sweep.chunk import resolve
+from arsim.sweep.spec import SweepSpec
+
+DEMO = "pyBADA demo data"
+"""How the digests name pyBADA's demo directory (where it is installed is no matter)."""
+_BADA_COMMON = ("SYNONYM.NEW", "SYNONYM.xml", "BADA.GPF", "GPF.xml")
+
+
+@dataclass(frozen=True)
+class Inputs:
+    """What a sweep reads: each file by the name the spec gives it, or a bundled text."""
+
+    files: dict[str, Path]
+    texts: dict[str, str]
+
+    def digests(self) -> dict[str, str]:
+        """``name -> sha256`` of every input, read now (a file gone is one line)."""
+        out = {name: _sha256(text.encode()) for name, text in self.texts.items()}
+        for name, path in self.files.items():
+            try:
+                out[name] = _sha256(path.read_bytes())
+            except OSError as exc:
+                raise ArsimUserError(
+                    f"cannot be read: {exc.strerror or exc}", source=str(path)
+                ) from None
+        return dict(sorted(out.items()))
+
+
+def inputs(spec: SweepSpec, base_dir: Path, aircraft: AircraftData) -> Inputs:
+    """The files (and bundled texts) ``spec``'s cases read; ``aircraft``: its loaded data."""
+    files: dict[str, Path] = {}
+    texts: dict[str, str] = {}
+    procedure, _ = resolve(spec, base_dir)
+    if Path(procedure).exists():  # as load_procedure decides between a file and a name
+        files[spec.procedure] = Path(procedure)
+    else:
+        texts[f"{spec.procedure} (bundled)"] = bundled_text(spec.procedure)
+    directory = getattr(aircraft, "directory", None)
+    model = getattr(aircraft, "model", None)
+    if spec.performance == "bada3" and isinstance(directory, Path) and model:
+        label = DEMO if spec.bada_dir is None else spec.bada_dir.rstrip("/")
+        names = [*_BADA_COMMON, f"{model}.OPF", f"{model}.APF", f"{model}/{model}.xml"]
+        for name in names:
+            if (directory / name).is_file():
+                files[f"{label}/{name}"] = directory / name
+    return Inputs(files, texts)
+
+
+def changed(held: dict[str, str], now: dict[str, str]) -> list[str]:
+    """The names whose digest differs (or that only one of the two has), sorted."""
+    return sorted(name for name in held.keys() | now.keys() if held.get(name) != now.get(name))
+
+
+def _sha256(data: bytes) -> str:
+    return hashlib.sha256(data).hexdigest()

@@ -21,5 +21,5 @@ parameters:
   aircraft_to_gap: {integers: [2, 6]}            # k, aircraft between it and the gap
   missed_index: {integers: [0, 4]}               # aircraft landing before the one aborting
   mass_kg: {normal: [58000, 3000], within: [50000, 66000]}
-  delta_temp_k: {normal: [0, 8]}                 # ISA temperature offset, K
+  delta_temp_k: {normal: [0, 8], within: [-40, 40]}  # ISA temperature offset, K
   spacing_jitter_s: 20                           # extra entry spacing U(0, 20) s

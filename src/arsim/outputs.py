@@ -74,11 +74,12 @@ def check_output_dir(
     writes: Iterable[str],
     owner: Callable[[Path], bool],
     force: bool = False,
+    forceable: bool = True,
 ) -> Path:
     """``path`` if the command may write the files ``writes`` into it; else an OutputError.
 
     ``owner(path)`` says whether an existing directory is an earlier output of this
-    command (whose files it may replace).
+    command (whose files it may replace); ``forceable``: the command has ``--force``.
     """
     path = Path(path)
     if str(path) == "":
@@ -89,9 +90,10 @@ def check_output_dir(
         if not force and not owner(path):
             taken = [name for name in writes if (path / name).exists()]
             if taken:
+                hint = "--force overwrites it, or choose" if forceable else "choose"
                 raise OutputError(
-                    f"{path} holds {taken[0]}, not written by this command; --force "
-                    "overwrites it, or choose another directory",
+                    f"{path} holds {taken[0]}, not written by this command; {hint} "
+                    "another directory",
                     field=field,
                 )
         for name in writes:

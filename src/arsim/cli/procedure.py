@@ -17,6 +17,7 @@ from rich.table import Table
 
 from arsim.atomic import atomic_write_bytes
 from arsim.errors import ArsimUserError
+from arsim.outputs import check_output_file
 from arsim.units import FT, KT, MIN, NM
 
 app = typer.Typer(
@@ -26,7 +27,10 @@ app = typer.Typer(
 )
 
 Target = Annotated[
-    str, typer.Argument(help="A bundled procedure name (see `arsim procedure list`) or a file.")
+    str,
+    typer.Argument(
+        metavar="PROCEDURE", help="A bundled procedure name (see `arsim procedure list`) or a file."
+    ),
 ]
 
 
@@ -45,15 +49,15 @@ def list_() -> None:
 
 @app.command()
 def export(
-    name: Annotated[str, typer.Argument(help="A bundled procedure name.")],
-    output: Annotated[Path, typer.Option("-o", "--output", help="File to write (YAML).")],
+    name: Annotated[str, typer.Argument(metavar="NAME", help="A bundled procedure name.")],
+    output: Annotated[Path, typer.Option("--out", "-o", "--output", help="File to write (YAML).")],
     force: Annotated[bool, typer.Option(help="Overwrite an existing file.")] = False,
 ) -> None:
     """Write a bundled procedure file (with its comments) for you to copy and edit."""
     from arsim.airspace import bundled_text
 
     text = bundled_text(name)
-    _check_output(output, force, "--output")
+    check_output_file(output, "--out", force=force)
     atomic_write_bytes(output, text.encode("utf-8"))
     typer.echo(f"wrote {output} (edit it, then: arsim procedure check {output})")
 
@@ -104,19 +108,6 @@ def show(
             field="--out",
         )
     p = load_procedure(procedure)
-    _check_output(out, True, "--out")  # a figure is regenerated, not edited: overwrite it
+    check_output_file(out, "--out", force=True)  # a figure is regenerated, not edited
     save_figure(p, out)
     typer.echo(f"wrote {out}")
-
-
-def _check_output(path: Path, force: bool, option: str) -> None:
-    if path.is_dir():
-        raise ArsimUserError("is a directory", source=str(path), field=option)
-    if path.exists() and not force:
-        raise ArsimUserError(
-            "already exists; use --force to overwrite it", source=str(path), field=option
-        )
-    if not path.parent.is_dir():
-        raise ArsimUserError(
-            f"directory {str(path.parent)!r} does not exist", source=str(path), field=option
-        )

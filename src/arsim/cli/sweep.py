@@ -41,8 +41,8 @@ app = typer.Typer(
 
 @app.command("run")
 def run(
-    spec_file: Annotated[Path, typer.Argument(metavar="SPEC.yaml", help="The sweep spec.")],
-    out: Annotated[Path, typer.Option("--out", help="Directory of the Parquet dataset.")],
+    spec_file: Annotated[Path, typer.Argument(metavar="SPEC", help="The sweep spec (YAML).")],
+    out: Annotated[Path, typer.Option("--out", "-o", help="Directory of the Parquet dataset.")],
     scheduler: Annotated[
         str,
         typer.Option(help="local (a LocalCluster), serial (no Dask), or a scheduler address."),
@@ -56,11 +56,17 @@ def run(
     On a terminal a progress bar shows the cases done; otherwise (a log) a line every
     few seconds says how many, at what rate and when the sweep should end.
     """
+    from arsim.bounds import max_jobs
+    from arsim.outputs import check_output_dir
     from arsim.sweep import load_spec, run_sweep
     from arsim.sweep.runner import SweepInterrupted
 
     spec, base_dir = load_spec(spec_file)
+    check_output_dir(out, "--out", writes=SWEEP_FILES, owner=_is_sweep, forceable=False)
     err = Console(stderr=True, highlight=False, soft_wrap=True)
+    if workers is not None and workers > max_jobs():
+        err.print(f"note: --workers {workers} capped at {max_jobs()}, this machine's cores")
+        workers = max_jobs()
     try:
         with _progress(f"arsim sweep {spec.name}", err) as progress:
             results = run_sweep(
@@ -77,6 +83,15 @@ def run(
         err.print(str(stop), markup=False)
         raise typer.Exit(130) from None
     _summarize(results, out)
+
+
+SWEEP_FILES = ("sweep.json", "summary.json", "summary.md", "sensitivity.csv")
+"""Files a sweep writes at the top of its directory (its parts go to results/)."""
+
+
+def _is_sweep(directory: Path) -> bool:
+    """A sweep's directory: resuming it (or refusing to) is the sweep's own decision."""
+    return (directory / "sweep.json").is_file()
 
 
 PROGRESS_EVERY_S = 5.0
@@ -155,19 +170,15 @@ def _duration(seconds: float) -> str:
 @app.command("init")
 def init(
     output: Annotated[
-        Path, typer.Option("--output", "-o", help="Where to write the example spec.")
+        Path, typer.Option("--out", "-o", "--output", help="Where to write the example spec.")
     ] = Path("sweep.yaml"),
     force: Annotated[bool, typer.Option(help="Overwrite the file if it exists.")] = False,
 ) -> None:
     """Write a commented example spec (Málaga, a small Monte Carlo) that runs as it is."""
+    from arsim.outputs import check_output_file
     from arsim.sweep import EXAMPLE
 
-    if output.is_dir():
-        raise ArsimUserError(f"{output} is a directory", field="--output")
-    if output.exists() and not force:
-        raise ArsimUserError(f"{output} exists; --force overwrites it", field="--output")
-    if not output.parent.is_dir():
-        raise ArsimUserError(f"{output.parent} is not a directory", field="--output")
+    check_output_file(output, "--out", force=force)
     atomic_write_bytes(output, EXAMPLE.encode())
     typer.echo(f"wrote {output}; run it with: arsim sweep {output} --out sweep-results")
 
@@ -176,10 +187,16 @@ def init(
 def case(
     directory: Annotated[Path, typer.Argument(metavar="DIR", help="An arsim sweep --out DIR.")],
     number: Annotated[int, typer.Argument(metavar="CASE", help="The case, as in its row.")],
-    out: Annotated[Path, typer.Option("--out", help="Directory for the two runs' files.")],
+    out: Annotated[Path, typer.Option("--out", "-o", help="Directory for the two runs' files.")],
+    force: Annotated[
+        bool,
+        typer.Option(help="Replace files in DIR/conventional and DIR/ars another command wrote."),
+    ] = False,
 ) -> None:
     """Fly one case of a sweep again, alone, with its trajectories and summaries."""
     from arsim import __version__
+    from arsim.outputs import check_output_dir, is_simulate_output
+    from arsim.rundir import RUN_FILES
     from arsim.sim import Batch, write_outputs
     from arsim.sweep.chunk import simulations
     from arsim.sweep.dataset import read_case, stored_spec
@@ -188,8 +205,9 @@ def case(
         raise ArsimUserError(f"{directory} is not a directory", field="DIR")
     spec, base_dir, version = stored_spec(directory)
     row = read_case(directory, number)
-    if out.exists() and not out.is_dir():
-        raise ArsimUserError(f"{out} exists and is not a directory", field="--out")
+    for name in ("conventional", "ars"):
+        check_output_dir(out / name, "--out", writes=RUN_FILES, owner=is_simulate_output,
+                         force=force)  # fmt: skip
     sims = simulations(spec, base_dir, row.reset_index(drop=True), stop_on_fallback=False)
     conv, ars = Batch(sims).run()
     con = Console()

@@ -317,3 +317,30 @@ def _workers(session: int) -> int:
         except OSError:
             continue
     return count
+
+
+def test_a_type_that_cannot_fly_the_procedure_is_refused_before_anything_is_written(
+    tmp_path: Path,
+) -> None:
+    """The demo C172 on Málaga's 240 kt approach: refused at load, no directory made."""
+    spec = tmp_path / "c172.yaml"
+    spec.write_text(
+        "name: c\nprocedure: lemg-rwy13\naircraft: C172\ndraws: 2\nchunk_size: 1\n"
+        "parameters:\n  spacing_s: 120\n"
+    )
+    arsim("sweep", "run", str(spec), "--out", "o", cwd=tmp_path, seconds=20).refused(
+        "LOJAS", "C172"
+    )
+    assert not (tmp_path / "o").exists()
+
+
+def test_an_output_directory_another_command_filled_is_kept(tmp_path: Path) -> None:
+    spec = tmp_path / "s.yaml"
+    spec.write_text("name: s\nprocedure: lemg-rwy13\ndraws: 1\nparameters:\n  spacing_s: 120\n")
+    (tmp_path / "o").mkdir()
+    (tmp_path / "o" / "summary.json").write_text("my notes\n")
+    before = snapshot(tmp_path)
+    arsim("sweep", "run", str(spec), "--out", "o", cwd=tmp_path, seconds=20).refused(
+        "summary.json", "another directory"
+    )
+    assert snapshot(tmp_path) == before

@@ -54,8 +54,8 @@ def plan(spec: SweepSpec, base_dir: Path, source: str | None = None) -> tuple[li
     procedure, bada_dir = resolve(spec, base_dir)
     try:
         performance = load_performance(spec.performance, spec.aircraft, bada_dir)
-        load_procedure(procedure)
         cases = expand(spec, performance.coefficients)
+        _check_envelope(performance, load_procedure(procedure), cases)
         files = inputs(spec, base_dir, performance.coefficients)
     except ArsimUserError as exc:
         if isinstance(exc, ProcedureFileError) and exc.field is not None:
@@ -64,6 +64,18 @@ def plan(spec: SweepSpec, base_dir: Path, source: str | None = None) -> tuple[li
         field = None if field is None else field.removeprefix("--").replace("-", "_")
         raise ArsimUserError(exc.reason, source=source, field=field) from None
     return chunks(spec, cases), files
+
+
+def _check_envelope(performance: Any, procedure: Any, cases: pd.DataFrame) -> None:
+    """The procedure is flyable by the type at every case's mass and temperature: checked at
+    the corners (lightest and heaviest, coldest and hottest), where its limits bind."""
+    from arsim.performance.envelope import check_procedure
+
+    mass = cases["mass_kg"].fillna(performance.coefficients.reference_mass)
+    temperature = cases["delta_temp_k"]
+    for m in {float(mass.min()), float(mass.max())}:
+        for dt in {float(temperature.min()), float(temperature.max())}:
+            check_procedure(performance, procedure, mass=m, delta_temp=dt)
 
 
 def run_sweep(

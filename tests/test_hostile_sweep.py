@@ -76,7 +76,7 @@ def _edit(path: Path, old: str, new: str) -> None:
 def test_resume_after_the_procedure_file_changed_is_refused(
     work: Path, finished: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    import arsim.cli.sweep as cli
+    import arsim.cli.progress as progress
 
     _part(work, 1).unlink()  # as if killed before chunk 1 landed
     _edit(work / "proc.yaml", "distance_m: 37040.0", "distance_m: 30000.0")
@@ -86,7 +86,7 @@ def test_resume_after_the_procedure_file_changed_is_refused(
     assert snapshot(work) == before  # nothing written
     # Restored, it resumes, says so, and (stderr is no terminal) prints progress lines.
     shutil.copy(finished / "proc.yaml", work / "proc.yaml")
-    monkeypatch.setattr(cli, "PROGRESS_EVERY_S", 0.2)
+    monkeypatch.setattr(progress, "PROGRESS_EVERY_S", 0.2)
     again = _rerun(work)
     assert again.code == 0, again.stderr
     assert "resuming: 2 of 3 cases done in sw" in again.stderr

@@ -4,22 +4,18 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable
 from dataclasses import replace
 from pathlib import Path
 from typing import Annotated
 
 import typer
 from rich.console import Console
-from rich.progress import (
-    Progress,
-    TaskID,
-)
 from rich.table import Table
 
 from arsim.atomic import atomic_write, atomic_write_bytes
 from arsim.bounds import MAX_SPACING_S, check_range, max_jobs
 from arsim.cli import options
+from arsim.cli.progress import progress_lines
 from arsim.errors import ArsimUserError
 
 MAX_SPACINGS = 50
@@ -112,13 +108,9 @@ def paper(
             bada_dir=bada_dir if model == "bada3" else None,
             go_around=go_around,
         )
-        with options.progress_bar(f"arsim paper ({model})", "runs", err) as bar:
-            task = bar.add_task("runs", total=len(ts) * (max_aircraft_to_gap + 1))
-            table, example = run_study(
-                study,
-                jobs=jobs,
-                progress=_updater(bar, task),
-            )
+        with progress_lines(f"arsim paper ({model})", "cases", err) as progress:
+            progress(0, len(ts) * (max_aircraft_to_gap + 1))
+            table, example = run_study(study, jobs=jobs, progress=progress)
         results[model] = (study, table.assign(performance=model), example)
     study, table, example = results[models[0]]
     flip = "linear" if go_around == "performance" else "performance"
@@ -199,8 +191,3 @@ def _models(text: str) -> list[str]:
             field="--performance",
         )
     return models
-
-
-def _updater(bar: Progress, task: TaskID) -> Callable[[int, int], None]:
-    """A progress callback that moves ``task`` of ``bar``."""
-    return lambda done, total: bar.update(task, completed=done, total=total)

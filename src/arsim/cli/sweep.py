@@ -6,10 +6,6 @@ runs ``run`` when its first word is not one of its commands.
 
 from __future__ import annotations
 
-import contextlib
-import threading
-import time
-from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -18,7 +14,7 @@ from rich.console import Console
 from typer.core import TyperGroup
 
 from arsim.atomic import atomic_write_bytes
-from arsim.cli import options
+from arsim.cli.progress import progress_lines
 from arsim.errors import ArsimUserError
 
 
@@ -68,7 +64,7 @@ def run(
         err.print(f"note: --workers {workers} capped at {max_jobs()}, this machine's cores")
         workers = max_jobs()
     try:
-        with _progress(f"arsim sweep {spec.name}", err) as progress:
+        with progress_lines(f"arsim sweep {spec.name}", "cases", err) as progress:
             results = run_sweep(
                 spec,
                 base_dir,
@@ -92,79 +88,6 @@ SWEEP_FILES = ("sweep.json", "summary.json", "summary.md", "sensitivity.csv")
 def _is_sweep(directory: Path) -> bool:
     """A sweep's directory: resuming it (or refusing to) is the sweep's own decision."""
     return (directory / "sweep.json").is_file()
-
-
-PROGRESS_EVERY_S = 5.0
-"""Seconds between the progress lines printed when stderr is not a terminal."""
-
-
-@contextlib.contextmanager
-def _progress(label: str, err: Console) -> Iterator[Callable[[int, int], None]]:
-    """``progress(done, total)`` for run_sweep: a bar on a terminal, else timed lines."""
-    if err.is_terminal:
-        with options.progress_bar(label, "cases", err, eta=True) as bar:
-            task = bar.add_task("cases", total=None)
-            yield lambda done, total: bar.update(task, completed=done, total=total)
-        return
-    lines = _ProgressLines(label, err)
-    try:
-        yield lines.update
-    finally:
-        lines.stop()
-
-
-class _ProgressLines:
-    """Every PROGRESS_EVERY_S seconds, one line: cases done of all, rate and ETA."""
-
-    def __init__(self, label: str, err: Console):
-        self.label, self.err = label, err
-        self.done = self.total = self.first = -1
-        self.started = time.monotonic()
-        self.lock = threading.Lock()
-        self.stopped = threading.Event()
-        self.thread = threading.Thread(target=self._run, name="arsim-progress", daemon=True)
-        self.thread.start()
-
-    def update(self, done: int, total: int) -> None:
-        with self.lock:
-            if self.first < 0:  # the cases already done when this run began
-                self.first, self.started = done, time.monotonic()
-            self.done, self.total = done, total
-
-    def stop(self) -> None:
-        self.stopped.set()
-        self.thread.join()
-
-    def _run(self) -> None:
-        from arsim.sweep.runner import block_sigint_in_this_thread
-
-        block_sigint_in_this_thread()
-        while not self.stopped.wait(PROGRESS_EVERY_S):
-            line = self.line()
-            if line:
-                self.err.print(line, markup=False)
-
-    def line(self) -> str | None:
-        with self.lock:
-            done, total, first = self.done, self.total, self.first
-            elapsed = time.monotonic() - self.started
-        if total < 0 or done >= total:
-            return None
-        rate = (done - first) / elapsed if elapsed > 0 else 0.0
-        head = f"{self.label}: {done} of {total} cases ({100 * done / total:.0f} %)"
-        if rate <= 0:
-            return f"{head}, {_duration(elapsed)} in, rate and ETA after the first chunk"
-        return f"{head}, {rate:.3g} cases/s, ETA {_duration((total - done) / rate)}"
-
-
-def _duration(seconds: float) -> str:
-    """``42 s``, ``7 min 5 s``, ``3 h 20 min``."""
-    s = round(seconds)
-    if s < 60:
-        return f"{s} s"
-    if s < 3600:
-        return f"{s // 60} min {s % 60} s"
-    return f"{s // 3600} h {s % 3600 // 60} min"
 
 
 @app.command("init")

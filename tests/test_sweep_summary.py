@@ -4,6 +4,7 @@ import json
 import math
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 import pytest
 
@@ -154,7 +155,7 @@ def test_write_summary(results: pd.DataFrame, tmp_path: Path) -> None:
     assert summary == summarize_sweep(results)
     md = (out / "summary.md").read_text()
     assert "| fuel saving (%) | 60.0 | 51.0 | 69.0 | 60.0 |" in md
-    assert "| aircraft_to_gap | 1.00 | 1.00 | 100.0 | 0.0 | 60.0 | - |" in md
+    assert "| aircraft_to_gap | 1.00 (p < 0.001, n 3) | 1.00 | 100.0 | 0.0 | 60.0 | - | - |" in md
     csv = pd.read_csv(out / "sensitivity.csv")
     assert list(csv.parameter) == ["aircraft_to_gap"]
     assert not list(out.glob(".*.tmp"))
@@ -191,3 +192,28 @@ def test_write_summary_without_feasible_case(tmp_path: Path) -> None:
     summary = json.loads((tmp_path / "summary.json").read_text(), parse_constant=_reject)
     assert summary["feasible_fraction"] == 0.0
     assert summary["fallback_codes"] == {"t1": 1, "conflict": 1}
+
+
+def test_sensitivity_gives_p_and_n_and_marks_confounded_parameters() -> None:
+    """Mass drawn in step with k over the feasible cases: both are marked confounded, and
+    the p-value is scipy's for Spearman's ρ at that n."""
+    from scipy.stats import spearmanr
+
+    from arsim.sweep.summary import sensitivity
+
+    k = np.array([1, 2, 3, 4, 5, 6, 7, 8] * 5, dtype=float)
+    rng = np.random.default_rng(7)
+    mass = 55000.0 + 1000.0 * k + rng.normal(0.0, 300.0, k.size)
+    jitter = rng.uniform(0.0, 20.0, k.size)
+    fuel = 0.9 - 0.02 * k + rng.normal(0.0, 0.01, k.size)
+    results = pd.DataFrame({
+        "aircraft_to_gap": k, "mass_kg": mass, "spacing_jitter_s": jitter,
+        "ars_feasible": True, "fuel_saving": fuel, "time_saving": fuel, "error": None,
+    })  # fmt: skip
+    table = sensitivity(results).set_index("parameter")
+    assert table.loc["mass_kg", "confounded_with"] == "aircraft_to_gap"
+    assert table.loc["aircraft_to_gap", "confounded_with"] == "mass_kg"
+    assert table.loc["spacing_jitter_s", "confounded_with"] == ""
+    assert table.loc["mass_kg", "n_feasible"] == 40
+    expected = spearmanr(jitter, fuel).pvalue
+    assert table.loc["spacing_jitter_s", "p_fuel_saving"] == pytest.approx(expected, rel=1e-9)

@@ -35,7 +35,11 @@ _COLUMNS = (*PARAMETERS, "ars_feasible", *SAVINGS, "fallback_code", "fallback_re
 SENSITIVITY_COLUMNS = [
     "parameter", "spearman_fuel_saving", "spearman_time_saving", "feasible_fraction_low",
     "feasible_fraction_high", "fuel_saving_median_low", "fuel_saving_median_high",
+    "n_feasible", "p_fuel_saving", "confounded_with",
 ]  # fmt: skip
+CONFOUND_RHO = 0.3
+"""|Spearman ρ| between two varied parameters (over the feasible cases) at and above which,
+with p < 0.05, each one's ρ with the savings may be the other's: they are marked."""
 
 
 def _prepare(results: pd.DataFrame) -> tuple[pd.DataFrame, np.ndarray, np.ndarray]:
@@ -129,11 +133,33 @@ def _varied(df: pd.DataFrame) -> list[str]:
 
 def _spearman(x: pd.Series, y: pd.Series) -> float:
     """Spearman rank correlation of ``x`` and ``y`` over rows where both are set, else NaN."""
+    return _spearman_p(x, y)[0]
+
+
+def _spearman_p(x: pd.Series, y: pd.Series) -> tuple[float, float]:
+    """Spearman ρ and its two-sided p-value (scipy: t-distribution with n - 2 degrees of
+    freedom) over rows where both are set; NaN, NaN for fewer than 3 rows or a constant."""
+    from scipy.stats import spearmanr
+
     both = x.notna() & y.notna()
     x, y = x[both].astype(float), y[both].astype(float)
     if len(x) < 3 or x.nunique() < 2 or y.nunique() < 2:
-        return math.nan
-    return float(x.corr(y, method="spearman"))
+        return math.nan, math.nan
+    rho = float(x.corr(y, method="spearman"))
+    return rho, float(spearmanr(x.to_numpy(), y.to_numpy()).pvalue)
+
+
+def _confounds(df: pd.DataFrame, params: list[str]) -> dict[str, list[str]]:
+    """For each parameter, the others it is rank-correlated with (|ρ| >= CONFOUND_RHO, p <
+    0.05) over ``df``'s rows: in those pairs the savings cannot tell one from the other."""
+    out: dict[str, list[str]] = {p: [] for p in params}
+    for i, a in enumerate(params):
+        for b in params[i + 1 :]:
+            rho, p = _spearman_p(df[a], df[b])
+            if abs(rho) >= CONFOUND_RHO and p < 0.05:
+                out[a].append(b)
+                out[b].append(a)
+    return out
 
 
 def _median(values: pd.Series) -> float:
@@ -149,19 +175,25 @@ def sensitivity(results: pd.DataFrame) -> pd.DataFrame:
     df, ok, feasible = _prepare(results)
     rows = []
     f = df.loc[feasible]
-    for p in _varied(df):
+    varied = _varied(df)
+    confounds = _confounds(f, varied)
+    for p in varied:
         x = df[p].astype(float)
+        rho, p_value = _spearman_p(x[feasible], f["fuel_saving"])
         median = x[ok].median()
         low, high = (x <= median).to_numpy(bool) & ok, (x > median).to_numpy(bool) & ok
         rows.append(
             {
                 "parameter": p,
-                "spearman_fuel_saving": _spearman(x[feasible], f["fuel_saving"]),
+                "spearman_fuel_saving": rho,
                 "spearman_time_saving": _spearman(x[feasible], f["time_saving"]),
                 "feasible_fraction_low": feasible[low].mean() if low.any() else math.nan,
                 "feasible_fraction_high": feasible[high].mean() if high.any() else math.nan,
                 "fuel_saving_median_low": _median(df.loc[low & feasible, "fuel_saving"]),
                 "fuel_saving_median_high": _median(df.loc[high & feasible, "fuel_saving"]),
+                "n_feasible": int(feasible.sum()),
+                "p_fuel_saving": p_value,
+                "confounded_with": " ".join(confounds[p]),
             }
         )
     return pd.DataFrame(rows, columns=SENSITIVITY_COLUMNS)
@@ -207,6 +239,13 @@ def _fmt(value: Any, digits: int = 1, scale: float = 1.0) -> str:
     return "-" if value is None or pd.isna(value) else f"{scale * float(value):.{digits}f}"
 
 
+def _p(value: Any) -> str:
+    """A p-value in two significant digits; below 0.001 as "< 0.001"."""
+    if value is None or pd.isna(value):
+        return "-"
+    return "< 0.001" if value < 0.001 else f"{float(value):.2g}"
+
+
 def summary_markdown(summary: dict[str, Any], table: pd.DataFrame) -> str:
     """A Markdown report of a sweep's summary (savings in % and kg) and sensitivity table."""
     s = summary
@@ -246,17 +285,20 @@ def summary_markdown(summary: dict[str, Any], table: pd.DataFrame) -> str:
         "",
         "## Sensitivity",
         "",
-        "Spearman ρ over feasible cases; halves split at the parameter's median. The halves",
-        "are marginal (the other parameters vary within each), so a gap between them can be",
-        "chance where ρ is near 0.",
+        "Spearman ρ over the n feasible cases, with its two-sided p-value (p >= 0.05: not",
+        "told from chance at this n); halves split at the parameter's median. A parameter",
+        f"rank-correlated with another over those cases (|ρ| >= {CONFOUND_RHO}, p < 0.05) is",
+        "marked confounded: its ρ with the savings may be the other's.",
         "",
-        "| parameter | ρ fuel saving | ρ time saving | feasible low (%) | feasible high (%) "
-        "| fuel saving low (%) | fuel saving high (%) |",
-        "|---|---:|---:|---:|---:|---:|---:|",
+        "| parameter | ρ fuel saving (p, n) | ρ time saving | feasible low (%) "
+        "| feasible high (%) | fuel saving low (%) | fuel saving high (%) | confounded with |",
+        "|---|---:|---:|---:|---:|---:|---:|---|",
     ]
     for r in table.itertuples(index=False):
-        cells = [_fmt(r.spearman_fuel_saving, 2), _fmt(r.spearman_time_saving, 2)]
-        cells += [_fmt(getattr(r, c), 1, 100.0) for c in SENSITIVITY_COLUMNS[3:]]
+        rho = f"{_fmt(r.spearman_fuel_saving, 2)} (p {_p(r.p_fuel_saving)}, n {r.n_feasible})"
+        cells = [rho, _fmt(r.spearman_time_saving, 2)]
+        cells += [_fmt(getattr(r, c), 1, 100.0) for c in SENSITIVITY_COLUMNS[3:7]]
+        cells.append(r.confounded_with or "-")
         lines.append(f"| {r.parameter} | {' | '.join(cells)} |")
     return "\n".join(lines) + "\n"
 

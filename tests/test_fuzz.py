@@ -4,7 +4,8 @@ damaged output directories, drawn by hypothesis.
 For every input, every command must exit 0 with valid output, or exit 1/2 with exactly
 one line on stderr and no traceback; within a time bound (no hang); and no file outside
 its output may change. The draws are derandomised, so CI always tries the same inputs;
-``ARSIM_FUZZ_SCALE=10 pytest tests/test_fuzz.py`` tries ten times as many.
+``ARSIM_FUZZ_SCALE=10 pytest tests/test_fuzz.py`` tries ten times as many, and
+``ARSIM_FUZZ_LOG=FILE`` writes one line per input (test, exit status, stderr lines).
 """
 
 from __future__ import annotations
@@ -27,6 +28,7 @@ from hypothesis import strategies as st
 from hostile import Outcome, arsim, snapshot
 
 SCALE = float(os.environ.get("ARSIM_FUZZ_SCALE", "1"))
+LOG = os.environ.get("ARSIM_FUZZ_LOG")
 
 
 def fuzz(examples: int) -> Any:
@@ -65,6 +67,10 @@ def hostile_value() -> st.SearchStrategy[Any]:
 
 
 def _contract(outcome: Outcome, before: dict[str, str], after: dict[str, str]) -> None:
+    if LOG:  # ARSIM_FUZZ_LOG=FILE: one line per input tried, to count the outcomes
+        test = os.environ.get("PYTEST_CURRENT_TEST", "?").split("::")[-1].split(" ")[0]
+        with open(LOG, "a", encoding="utf-8") as fh:
+            fh.write(f"{test} {outcome.code} {len(outcome.lines)}\n")
     outcome.clean()
     assert after == before, "a file outside the output changed"
 

@@ -497,36 +497,23 @@ def validate_coefficients(c: Bada3Coefficients, where: str, gpf: str = "BADA.GPF
     for name, value in numbers:
         if not math.isfinite(value):
             fail(name, "is not a finite number")
+    value_of = dict(numbers)
     positive = [
-        ("S (wing area)", c.wing_area),
-        ("reference mass", c.reference_mass),
-        ("minimum mass", c.min_mass),
-        ("maximum mass", c.max_mass),
-        ("VMO", c.vmo_kcas),
-        ("MMO", c.mmo),
-        ("hMO (max altitude)", c.max_alt_ft),
-        ("Cf1", c.cf1),
-        ("Cfcr", c.cfcr),
-        ("Ctc1", c.ctc[0]),
-        ("Ctc2", c.ctc[1]),
-        ("CD0 (CR)", c.cd0["CR"]),
-        ("CD2 (CR)", c.cd2["CR"]),
-        *((f"Vstall ({k})", c.vstall_kcas[k]) for k in CONFIGS),
-    ]
+        "S (wing area)", "reference mass", "minimum mass", "maximum mass", "VMO", "MMO",
+        "hMO (max altitude)", "Cf1", "Cfcr", "Ctc1", "Ctc2", "CD0 (CR)", "CD2 (CR)",
+        *(f"Vstall ({k})" for k in CONFIGS),
+    ]  # fmt: skip
     if c.engine_type in ("JET", "TURBOPROP"):
-        positive += [("Cf2", c.cf2), ("Cf4", c.cf4)]
-    for name, value in positive:
-        if not value > 0:
+        positive += ["Cf2", "Cf4"]
+    for name in positive:
+        if not value_of[name] > 0:
             fail(name, "must be positive")
     not_negative = [
-        ("Hmax", c.hmax_ft),
-        ("Cf3", c.cf3),
-        ("CD0 (gear down)", c.cd0_gear),
-        *((f"CD0 ({k})", c.cd0[k]) for k in CONFIGS),
-        *((f"CD2 ({k})", c.cd2[k]) for k in CONFIGS),
-    ]
-    for name, value in not_negative:
-        if value < 0:
+        "Hmax", "Cf3", "CD0 (gear down)", *(f"CD0 ({k})" for k in CONFIGS),
+        *(f"CD2 ({k})" for k in CONFIGS),
+    ]  # fmt: skip
+    for name in not_negative:
+        if value_of[name] < 0:
             fail(name, "must not be negative")
     if c.n_engines < 1:
         fail("number of engines", "must be at least 1")

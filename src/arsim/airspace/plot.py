@@ -15,6 +15,7 @@ import numpy as np
 from arsim.airspace.procedure import Procedure
 from arsim.airspace.waypoint import Waypoint
 from arsim.atomic import atomic_write
+from arsim.plots.labels import Label, place_labels, place_labels_3d
 
 FORMATS = {".png": "png", ".pdf": "pdf", ".svg": "svg"}
 GRID_KM = 20.0
@@ -48,9 +49,6 @@ def figure(procedure: Procedure) -> Any:
     ax3.plot(x, y, z, color="tab:blue", lw=2, marker="o", ms=3, label="approach")
     rx, ry, rz = _km(runway)
     ax3.plot(rx, ry, rz, color="tab:green", lw=4, label=f"runway {p.runway.name}")
-    for w in approach[:-1]:
-        ax3.text(w.x / 1e3, w.y / 1e3, w.z, f" {w.name}", fontsize=8)
-    ax3.text(rx[0], ry[0], rz[0], f" {p.threshold.name}", fontsize=8, color="tab:green")
     ax3.set_xticks(_ticks(x.min(), x.max()))
     ax3.set_yticks(_ticks(y.min(), y.max()))
     ax3.set_xlabel("x east (km)")
@@ -77,11 +75,6 @@ def figure(procedure: Procedure) -> Any:
     )
     ax.plot(rx, ry, color="tab:green", lw=4, label=f"runway {p.runway.name}")
     labelled = {w.name: w for w in [*approach, *missed] if "." not in w.name}
-    for w in labelled.values():
-        offset = (-34, 2) if w.name == p.mapt.name else (4, 4)
-        ax.annotate(
-            w.name, (w.x / 1e3, w.y / 1e3), xytext=offset, textcoords="offset points", fontsize=8
-        )
     ma = p.missed_approach
     ax.plot(
         [ma.mapt.x / 1e3],
@@ -100,6 +93,11 @@ def figure(procedure: Procedure) -> Any:
     o = p.origin
     ax.set_title(f"Top view (origin {o.lat:.6f}, {o.lon:.6f}, {p.frame.projection})")
     ax.legend(loc="lower left", fontsize=8)
+    fixes = [(w.name, w.x / 1e3, w.y / 1e3, w.z) for w in approach]
+    place_labels_3d(ax3, fixes, [np.column_stack([x, y, z])], fontsize=8)
+    tracks = [np.column_stack([x, y]), np.column_stack([fx, fy]), np.column_stack([hx, hy]) / 1e3]
+    names = [Label(w.name, w.x / 1e3, w.y / 1e3, {"fontsize": 8}) for w in labelled.values()]
+    place_labels(ax, names, tracks)
     return fig
 
 

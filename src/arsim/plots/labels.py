@@ -91,3 +91,34 @@ def _cost(box: Any, taken: list[Any], points: np.ndarray) -> float:
         & (points[:, 1] >= box.y0) & (points[:, 1] <= box.y1)
     )  # fmt: skip
     return float(1000 * labels + inside.sum())
+
+
+def place_labels_3d(
+    ax: Any,
+    labels: Sequence[tuple[str, float, float, float]],
+    avoid: Sequence[Any] = (),
+    **style: Any,
+) -> list[Any]:
+    """:func:`place_labels` on a 3D Axes: each (text, x, y, z) and each (N, 3) array of
+    ``avoid`` is projected with the Axes' view (set the view and limits first)."""
+    from mpl_toolkits.mplot3d import proj3d
+
+    fig = ax.figure
+    if not hasattr(fig.canvas, "get_renderer"):
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+        FigureCanvasAgg(fig)
+    fig.canvas.draw()  # the projection is final once the layout is
+
+    def flat(x: Any, y: Any, z: Any) -> np.ndarray:
+        px, py, _ = proj3d.proj_transform(
+            np.asarray(x, float), np.asarray(y, float), np.asarray(z, float), ax.get_proj()
+        )
+        return np.column_stack([px, py])
+
+    points = [flat(*np.asarray(a, float).reshape(-1, 3).T) for a in avoid if len(a)]
+    flat_labels = []
+    for text, x, y, z in labels:
+        ((px, py),) = flat([x], [y], [z])
+        flat_labels.append(Label(text, float(px), float(py), dict(style)))
+    return place_labels(ax, flat_labels, points)

@@ -13,6 +13,7 @@ import numpy as np
 import pandas as pd
 
 from arsim.atomic import atomic_write
+from arsim.plots.labels import place_labels_3d
 from arsim.sim.engine import SimulationResult
 from arsim.sim.summary import trajectories
 from arsim.units import FPM, FT, KT, LB
@@ -138,8 +139,6 @@ def approach_3d(result: SimulationResult) -> Any:
         lw=4,
         label=f"runway {rwy.name}",
     )
-    for w in p.approach:
-        ax.text(w.x / 1e3, w.y / 1e3, w.z, f" {w.name}", fontsize=8)
     lo = 20.0 * np.floor(min(first.x_m.min(), first.y_m.min()) / 2e4)
     ax.set_xticks(np.arange(lo, first.x_m.max() / 1e3 + 20.0, 20.0))
     ax.set_yticks(np.arange(lo, first.y_m.max() / 1e3 + 20.0, 20.0))
@@ -149,6 +148,9 @@ def approach_3d(result: SimulationResult) -> Any:
     ax.view_init(elev=25, azim=-120)
     ax.legend(loc="upper left")
     ax.set_title(f"{p.name}: approach to RWY {rwy.name}")
+    track = np.column_stack([first.x_m / 1e3, first.y_m / 1e3, first.alt_m])
+    fixes = [(w.name, w.x / 1e3, w.y / 1e3, w.z) for w in p.approach]
+    place_labels_3d(ax, fixes, [track], fontsize=8)
     return fig
 
 

@@ -60,7 +60,7 @@ class _ProgressLines:
         while not self.stopped.wait(PROGRESS_EVERY_S):
             line = self.line()
             if line:
-                self.err.print(line, markup=False)
+                self.err.print(line, markup=False, highlight=False, soft_wrap=True)
 
     def line(self) -> str | None:
         with self.lock:

@@ -9,6 +9,7 @@ import typer
 from rich.console import Console
 
 from arsim.cli import options
+from arsim.cli.progress import progress_lines
 from arsim.errors import ArsimUserError
 from arsim.units import NM
 
@@ -112,14 +113,13 @@ def simulate(
     )
     sim = Simulation(scenario)
     err = Console(stderr=True)
-    with options.progress_bar("simulating", "landed", err) as bar:
-        task = bar.add_task("run", total=scenario.n_aircraft)
-        try:
-            result = sim.run(lambda done, total: bar.update(task, completed=done))
-        except SimulationError as exc:
-            bar.stop()
-            err.print(f"error: simulation failed, nothing written: {exc}", soft_wrap=True)
-            raise typer.Exit(1) from None
+    try:
+        with progress_lines("arsim simulate", "aircraft landed", err) as progress:
+            progress(0, scenario.n_aircraft)
+            result = sim.run(progress)
+    except SimulationError as exc:
+        err.print(f"error: simulation failed, nothing written: {exc}", soft_wrap=True)
+        raise typer.Exit(1) from None
     summary = write_outputs(result, out)
     con = Console()
     con.print(f"wrote {out / 'trajectories.parquet'} and {out / 'summary.json'}")

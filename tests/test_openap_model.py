@@ -63,11 +63,11 @@ def test_fuel_never_below_idle(openap: OpenapPerformance) -> None:
 
 
 def test_loading_errors() -> None:
-    with pytest.raises(InputRangeError, match="--aircraft"):
+    with pytest.raises(InputRangeError, match=r"^aircraft: "):
         load_performance("openap", "ZZZZ")
-    with pytest.raises(InputRangeError, match="--bada-dir"):
+    with pytest.raises(InputRangeError, match=r"^bada_dir: "):
         load_performance("openap", "A320", "/tmp")
-    with pytest.raises(InputRangeError, match="--performance"):
+    with pytest.raises(InputRangeError, match=r"^performance: "):
         load_performance("nope")
 
 
@@ -79,5 +79,5 @@ def test_a_flow_flies_on_openap() -> None:
     s = summarize(res)
     assert s["all_landed"]
     assert "OpenAP" in s["performance_data"]
-    with pytest.raises(InputRangeError, match="--performance"):
+    with pytest.raises(InputRangeError, match=r"^performance: "):
         Scenario(performance="bada4")

@@ -123,7 +123,7 @@ def test_broken_user_directories_raise_one_clear_error(
 
 
 def test_unknown_aircraft_and_missing_directory(tmp_path: Path) -> None:
-    with pytest.raises(BadaDataError, match="--aircraft: ZZZZ is not in the synonym file"):
+    with pytest.raises(BadaDataError, match=r"^aircraft: ZZZZ is not in the synonym file"):
         Bada3Performance.load("ZZZZ")
     with pytest.raises(BadaDataError, match="is not a directory"):
         Bada3Performance.load("A320", tmp_path / "missing")

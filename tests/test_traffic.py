@@ -30,8 +30,8 @@ def test_gap_every_g_aircraft() -> None:
     ("kwargs", "field"),
     [
         ({"n_aircraft": 0, "spacing_s": 90.0}, "aircraft"),
-        ({"n_aircraft": 3, "spacing_s": 0.0}, "--spacing-s"),
-        ({"n_aircraft": 3, "spacing_s": -5.0}, "--spacing-s"),
+        ({"n_aircraft": 3, "spacing_s": 0.0}, "spacing_s"),
+        ({"n_aircraft": 3, "spacing_s": -5.0}, "spacing_s"),
         ({"n_aircraft": 3, "spacing_s": 90.0, "gap_after": 2}, "gap_after"),
         ({"n_aircraft": 3, "spacing_s": 90.0, "gap_every": 0}, "gap_every"),
     ],

@@ -58,7 +58,7 @@ def main(argv: list[str] | None = None) -> None:
     try:
         code = app(args=args, prog_name="arsim", standalone_mode=False)
     except ArsimUserError as exc:
-        fail(str(exc))
+        fail(_as_flags(exc, args))
     except KeyboardInterrupt:
         sys.exit(130)
     except Exception as exc:
@@ -72,6 +72,34 @@ def main(argv: list[str] | None = None) -> None:
         command = ctx.command_path if ctx is not None else "arsim"
         fail(f"{command}: {exc.format_message()}")
     sys.exit(code if isinstance(code, int) else 0)
+
+
+def _as_flags(exc: ArsimUserError, args: list[str]) -> str:
+    """The error's message, its field named as the command's flag when it has one.
+
+    Lower layers name the model's field (``spacing_s``); the user typed ``--spacing-s``.
+    """
+    field = exc.field
+    if not field or field.startswith("-") or not field.replace("_", "").isalnum():
+        return str(exc)
+    flag = "--" + field.replace("_", "-")
+    if flag not in _options(args):
+        return str(exc)
+    return str(type(exc)(exc.reason, source=exc.source, field=flag))
+
+
+def _options(args: list[str]) -> set[str]:
+    """The option names of the command ``args`` invoke (``simulate``, ``sweep run``...)."""
+    command = typer.main.get_command(app)
+    for arg in args:
+        sub = getattr(command, "commands", {}).get(arg)
+        if sub is None:
+            break
+        command = sub
+    # a group reached with no subcommand named (``arsim sweep SPEC`` runs ``sweep run``):
+    # the options of its subcommands
+    commands = list(getattr(command, "commands", {}).values()) or [command]
+    return {name for c in commands for param in c.params for name in param.opts}
 
 
 def fail(message: str) -> None:

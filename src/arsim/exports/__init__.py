@@ -50,7 +50,7 @@ def check_format(fmt: str) -> str:
     """``fmt`` lower-cased if it is a known format, else an ArsimUserError."""
     key = fmt.lower()
     if key not in FORMATS:
-        raise ArsimUserError(f"must be one of {', '.join(FORMATS)}, got {fmt!r}", field="--format")
+        raise ArsimUserError(f"must be one of {', '.join(FORMATS)}, got {fmt!r}", field="format")
     return key
 
 
@@ -63,7 +63,7 @@ def output_path(directory: Path, fmt: str, out: Path | None = None, *, force: bo
     own = Path(directory) / FORMATS[check_format(fmt)]
     path = own if out is None else Path(out)
     inputs = [Path(directory) / name for name in RUN_FILES]
-    return check_output_file(path, "--out", force=force, own=own, inputs=inputs)
+    return check_output_file(path, "out", force=force, own=own, inputs=inputs)
 
 
 def export(

@@ -177,7 +177,7 @@ def load_coefficients(
     else:
         directory, source = Path(bada_dir).expanduser(), "user"
         if not directory.is_dir():
-            raise BadaDataError(f"{directory} is not a directory", field="--bada-dir")
+            raise BadaDataError(f"{directory} is not a directory", field="bada_dir")
     model = _resolve_model(directory, aircraft, source)
     check_model_files(directory, model)
     ac = _parse_with_pybada(directory, aircraft, model)
@@ -330,11 +330,11 @@ def _resolve_model(directory: Path, aircraft: str, source: str) -> str:
         raise BadaDataError(
             f"{aircraft} maps to {model}, but neither {model}.OPF/{model}.APF "
             f"nor {model}/{model}.xml is in {where}",
-            field="--aircraft",
+            field="aircraft",
         )
     raise BadaDataError(
         f"{aircraft} is not in the synonym file of {where} and has no model file of its own",
-        field="--aircraft",
+        field="aircraft",
     )
 
 

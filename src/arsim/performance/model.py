@@ -93,10 +93,10 @@ def load_performance(
         return Bada3Performance.load(aircraft, bada_dir)
     if name == "openap":
         if bada_dir is not None:
-            raise InputRangeError("is for BADA 3 files; OpenAP needs none", field="--bada-dir")
+            raise InputRangeError("is for BADA 3 files; OpenAP needs none", field="bada_dir")
         from arsim.performance.openap_model import OpenapPerformance
 
         return OpenapPerformance.load(aircraft)
     raise InputRangeError(
-        f"must be one of {', '.join(MODELS)}, got {name!r}", field="--performance"
+        f"must be one of {', '.join(MODELS)}, got {name!r}", field="performance"
     )

@@ -83,7 +83,7 @@ class OpenapPerformance:
             self._drag, self._fuel, self._thrust = Drag(code), FuelFlow(code), Thrust(code)
         except Exception:  # openap raises bare exceptions for an unknown type
             raise InputRangeError(
-                f"{code} is not an aircraft OpenAP knows", field="--aircraft"
+                f"{code} is not an aircraft OpenAP knows", field="aircraft"
             ) from None
         self.coefficients = OpenapAircraft(
             aircraft=code,

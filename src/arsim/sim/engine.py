@@ -107,7 +107,7 @@ class Simulation:
             raise ArsimUserError(
                 f"{self.mass:g} kg is outside the {c.aircraft} envelope "
                 f"{c.min_mass:.0f}-{c.max_mass:.0f} kg",
-                field="--mass-kg",
+                field="mass_kg",
             )
         check_procedure(
             self.performance, self.procedure, mass=self.mass, delta_temp=sc.delta_temp_k

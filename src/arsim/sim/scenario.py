@@ -84,32 +84,32 @@ class Scenario:
     which gives way (``priority``: each follower delayed to keep Ts)."""
 
     def __post_init__(self) -> None:
-        check_range(self.spacing_s, 1.0, MAX_SPACING_S, "--spacing-s", "s")
-        check_range(self.aircraft_to_gap, 0, MAX_AIRCRAFT_TO_GAP, "--aircraft-to-gap", integer=True)
-        check_range(self.dt_s, MIN_DT_S, 1.0, "--dt-s", "s")
+        check_range(self.spacing_s, 1.0, MAX_SPACING_S, "spacing_s", "s")
+        check_range(self.aircraft_to_gap, 0, MAX_AIRCRAFT_TO_GAP, "aircraft_to_gap", integer=True)
+        check_range(self.dt_s, MIN_DT_S, 1.0, "dt_s", "s")
         if abs(round(1.0 / self.dt_s) * self.dt_s - 1.0) > 1e-9:
             raise InputRangeError(
-                f"must divide 1 s (records are at 1 Hz), got {self.dt_s:g}", field="--dt-s"
+                f"must divide 1 s (records are at 1 Hz), got {self.dt_s:g}", field="dt_s"
             )
-        check_range(self.t1_s, 0.0, MAX_T1_S, "--t1-s", "s")
+        check_range(self.t1_s, 0.0, MAX_T1_S, "t1_s", "s")
         check_range(self.delta_temp_k, -ISA_OFFSET_K, ISA_OFFSET_K, "delta_temp_k", "K")
         check_range(self.spacing_jitter_s, 0.0, MAX_SPACING_S, "spacing_jitter_s", "s")
         if self.mass_kg is not None:
-            check_range(self.mass_kg, 1.0, 1e6, "--mass-kg", "kg")
+            check_range(self.mass_kg, 1.0, 1e6, "mass_kg", "kg")
         if self.missed_approach not in ("conventional", "ars", "none"):
             raise InputRangeError(
                 f"must be conventional, ars or none, got {self.missed_approach!r}",
-                field="--missed-approach",
+                field="missed_approach",
             )
         if self.gap not in ("designated", "any"):
-            raise InputRangeError(f"must be designated or any, got {self.gap!r}", field="--gap")
+            raise InputRangeError(f"must be designated or any, got {self.gap!r}", field="gap")
         if self.go_around not in ("performance", "linear"):
             raise InputRangeError(
-                f"must be performance or linear, got {self.go_around!r}", field="--go-around"
+                f"must be performance or linear, got {self.go_around!r}", field="go_around"
             )
         if self.performance not in ("bada3", "openap"):
             raise InputRangeError(
-                f"must be bada3 or openap, got {self.performance!r}", field="--performance"
+                f"must be bada3 or openap, got {self.performance!r}", field="performance"
             )
         if self.missed_index < 0 or self.after_gap < 1:
             raise InputRangeError("needs missed_index >= 0 and after_gap >= 1", field="scenario")
@@ -119,29 +119,29 @@ class Scenario:
             raise InputRangeError(
                 f"must be {self.missed_index + 2} to {MAX_FLOW_AIRCRAFT} (the aborting aircraft "
                 f"is number {self.missed_index}, from 0), got {self.flow_aircraft}",
-                field="--flow-aircraft",
+                field="flow_aircraft",
             )
         if self.gap_every is not None and not 1 <= self.gap_every <= MAX_FLOW_AIRCRAFT:
             raise InputRangeError(
-                f"must be 1 to {MAX_FLOW_AIRCRAFT}, got {self.gap_every}", field="--gap-every"
+                f"must be 1 to {MAX_FLOW_AIRCRAFT}, got {self.gap_every}", field="gap_every"
             )
         span = 2.0 * (self.n_aircraft - 1) * self.spacing_s
         if span > MAX_FLOW_SPAN_S:
             raise InputRangeError(
                 f"{self.n_aircraft} aircraft {self.spacing_s:g} s apart would take up to "
                 f"{span / 3600:.0f} h to enter; at most {MAX_FLOW_SPAN_S / 3600:.0f} h",
-                field="--flow-aircraft" if self.flow_aircraft is not None else "--spacing-s",
+                field="flow_aircraft" if self.flow_aircraft is not None else "spacing_s",
             )
         if self.resequence not in ("gap", "priority"):
             raise InputRangeError(
-                f"must be gap or priority, got {self.resequence!r}", field="--resequence"
+                f"must be gap or priority, got {self.resequence!r}", field="resequence"
             )
         steps = self.simulated_bound_s / self.dt_s
         if steps > MAX_STEPS:
             raise InputRangeError(
                 f"{self.simulated_bound_s / 3600:.0f} h at {self.dt_s:g} s would be "
                 f"{steps:.3g} steps; at most {MAX_STEPS:.3g}",
-                field="--dt-s",
+                field="dt_s",
             )
 
     @property

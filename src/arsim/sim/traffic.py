@@ -52,7 +52,7 @@ def arrival_flow(
     if n_aircraft < 1:
         raise InputRangeError(f"must be at least 1, got {n_aircraft}", field="aircraft")
     if not spacing_s > 0:
-        raise InputRangeError(f"must be positive, got {spacing_s:g}", field="--spacing-s")
+        raise InputRangeError(f"must be positive, got {spacing_s:g}", field="spacing_s")
     if not gap_factor > 1:
         raise InputRangeError(f"must be above 1, got {gap_factor:g}", field="gap_factor")
     leaders: set[int] = set()

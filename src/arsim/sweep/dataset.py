@@ -84,7 +84,7 @@ def prepare(
     ``note`` line saying so.
     """
     if out.exists() and not out.is_dir():
-        raise ArsimUserError(f"{out} exists and is not a directory", field="--out")
+        raise ArsimUserError(f"{out} exists and is not a directory", field="out")
     stored = out / SPEC_FILE
     wanted = {"arsim_version": __version__, "spec": json.loads(spec.fingerprint())}
     manifest = {**wanted, "inputs": digests, "base_dir": str(base_dir.resolve())}
@@ -97,7 +97,7 @@ def prepare(
             raise ArsimUserError(
                 f"{out} holds the results of another sweep ({differ}); give another "
                 "directory, or the spec it was made with",
-                field="--out",
+                field="out",
             )
         parts = scan(out, spec)
         held_inputs = held.get("inputs")
@@ -107,14 +107,14 @@ def prepare(
                     f"{out} does not record which procedure and BADA files its "
                     f"{_cases_in(spec, parts)} cases were flown from (made by an older "
                     "arsim), so they cannot be resumed safely; give a new --out",
-                    field="--out",
+                    field="out",
                 )
             _write_manifest(stored, manifest)  # nothing flown yet: record them now
         elif names := changed(held_inputs, digests):
             raise input_changed(out, names, _cases_in(spec, parts), case_count(spec), "began")
     else:
         if scan(out, spec):
-            raise ArsimUserError(f"{out} holds result files but no {SPEC_FILE}", field="--out")
+            raise ArsimUserError(f"{out} holds result files but no {SPEC_FILE}", field="out")
         out.mkdir(parents=True, exist_ok=True)
         _write_manifest(stored, manifest)
     (out / RESULTS).mkdir(exist_ok=True)

@@ -61,7 +61,6 @@ def plan(spec: SweepSpec, base_dir: Path, source: str | None = None) -> tuple[li
         if isinstance(exc, ProcedureFileError) and exc.field is not None:
             raise  # a mistake inside the procedure file: its own file and field
         field = exc.field or ("procedure" if isinstance(exc, ProcedureFileError) else None)
-        field = None if field is None else field.removeprefix("--").replace("-", "_")
         raise ArsimUserError(exc.reason, source=source, field=field) from None
     return chunks(spec, cases), files
 
@@ -105,10 +104,10 @@ def run_sweep(
     :class:`SweepInterrupted` once the workers are shut down.
     """
     if workers is not None and workers < 1:
-        raise ArsimUserError(f"must be 1 or more, got {workers}", field="--workers")
+        raise ArsimUserError(f"must be 1 or more, got {workers}", field="workers")
     if workers is not None and scheduler not in (LOCAL, SERIAL):
         raise ArsimUserError(
-            "sets the size of a local cluster, not of a scheduler's", field="--workers"
+            "sets the size of a local cluster, not of a scheduler's", field="workers"
         )
     all_chunks, files = plan(spec, base_dir, source)
     digests = files.digests()
@@ -204,7 +203,7 @@ def _client(scheduler: str, workers: int | None, timeout_s: float) -> Iterator[A
         client = Client(scheduler, timeout=f"{timeout_s}s")
     except (OSError, TimeoutError, ValueError) as exc:
         reason = " ".join(str(exc).split()) or type(exc).__name__
-        raise ArsimUserError(f"cannot reach {scheduler}: {reason}", field="--scheduler") from None
+        raise ArsimUserError(f"cannot reach {scheduler}: {reason}", field="scheduler") from None
     with client:
         yield client
 

@@ -69,9 +69,12 @@ def test_conventional_missed_approach_flies_the_chart_and_lands(
     ]
     assert passed[:2] == ["MA20NM", "XILVI"] and passed[-2:] == ["MAPT", "RWY13"]
     summary = summarize(res, df)
-    # About 250 km at 220-240 kt: tens of minutes and over a tonne for an A320-class jet.
-    assert 30 * 60 < summary["mapt_to_mapt_s"] < 50 * 60
-    assert 1000 < summary["mapt_to_mapt_fuel_kg"] < 2500
+    # The README's figures (BADA 3 demo data): 2363 s and 1419 kg. The time is the chart's
+    # geometry over its speeds, flown to within the 1 s step and the tracking law's lag:
+    # 5 s; the fuel may drift with library versions, not by 1 % (14 kg) without a change
+    # of the model or the path.
+    assert summary["mapt_to_mapt_s"] == pytest.approx(2363.0, abs=5.0)
+    assert summary["mapt_to_mapt_fuel_kg"] == pytest.approx(1419.0, rel=0.01)
     assert summary["co2_kg"] == pytest.approx(3.16 * summary["mapt_to_mapt_fuel_kg"])
     assert summary["all_landed"]
     assert summary["separation"]["conflicts"] == []
@@ -117,10 +120,12 @@ def test_smaller_step_gives_the_same_answer(conventional: SimulationResult) -> N
 
 
 def test_runs_are_deterministic_and_independent(conventional: SimulationResult) -> None:
-    other = Simulation(Scenario(spacing_s=60.0, missed_approach="none"))
+    """The same scenario flown again, after another one in the same process, is identical."""
+    other = Simulation(Scenario(spacing_s=60.0, missed_approach="none")).run()
     again = Simulation(Scenario(spacing_s=90.0, aircraft_to_gap=4)).run()
-    other.run()
     pd.testing.assert_frame_equal(trajectories(again), trajectories(conventional))
+    assert len(other.landed) == other.scenario.n_aircraft  # the run in between flew
+    assert not trajectories(other).equals(trajectories(again))
 
 
 def test_variable_mass_burns_off(a320: Bada3Performance) -> None:

@@ -45,9 +45,13 @@ def test_writes_the_table_the_figures_and_the_report(paper_dir: Path) -> None:
         for suffix in (".png", ".pdf"):
             assert (paper_dir / f"{name}{suffix}").stat().st_size > 5000, name
     report = (paper_dir / "report.md").read_text()
-    assert "55-90 %" in report and "about 1000 kg" in report and "demo" in report
     table = pd.read_csv(paper_dir / "savings.csv")
     assert len(table) == 2 * 4
+    # the report states what was measured beside the paper's figures, not only the paper's
+    ok = table[table.ars_feasible]
+    fuel = f"{100 * ok.fuel_saving.min():.0f}-{100 * ok.fuel_saving.max():.0f} %"
+    time = f"{100 * ok.time_saving.min():.0f}-{100 * ok.time_saving.max():.0f} %"
+    assert fuel in report and time in report and "demo" in report
     for column in (
         "spacing_s",
         "aircraft_to_gap",
@@ -68,7 +72,12 @@ def test_writes_the_table_the_figures_and_the_report(paper_dir: Path) -> None:
 def test_savings_invariants(paper_dir: Path) -> None:
     table = pd.read_csv(paper_dir / "savings.csv")
     ok = table[table.ars_feasible]
-    assert len(ok) >= 3  # Ts = 90 s with k = 4, Ts = 150 s with k = 2..4
+    # which cases ARS serves, as the README's table gives them, and why it refuses the others
+    assert set(zip(ok.spacing_s, ok.aircraft_to_gap, strict=True)) == {
+        (90, 3), (90, 4), (150, 1), (150, 2), (150, 3), (150, 4)
+    }  # fmt: skip
+    refused = table[~table.ars_feasible].set_index(["spacing_s", "aircraft_to_gap"])
+    assert refused.fallback_code.to_dict() == {(90, 1): "t1", (90, 2): "too_close"}
     assert ((ok.time_saving > 0) & (ok.time_saving < 1)).all()
     assert ((ok.fuel_saving > 0) & (ok.fuel_saving < 1)).all()
     for _, rows in ok.groupby("spacing_s"):

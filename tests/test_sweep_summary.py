@@ -8,6 +8,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from arsim.atc.decision import CODES
 from arsim.sweep.summary import (
     PARAMETERS,
     histogram_figure,
@@ -96,7 +97,7 @@ def test_infeasible_cases_are_counted_by_code_not_by_message(results: pd.DataFra
     summary = summarize_sweep(results)
     assert summary["fallback_codes"] == {"search_limit": 2, "too_close": 1}
     text = summary_markdown(summary, sensitivity(results))
-    assert "- 2 × search_limit: the ghost has not yet passed the search limit" in text
+    assert f"- 2 × search_limit: {CODES['search_limit']}" in text  # the code's meaning, once
 
 
 def test_varied_lists_only_varied_parameters(results: pd.DataFrame) -> None:

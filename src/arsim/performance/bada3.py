@@ -116,12 +116,17 @@ class Bada3Performance:
         gamma: ArrayLike = 0.0,
         bank: ArrayLike = 0.0,
         delta_temp: ArrayLike = 0.0,
+        *,
+        density: ArrayLike | None = None,
     ) -> FloatArray:
-        """C_L = 2 m g cos(gamma) / (rho V^2 S cos(bank)), dimensionless (banked load factor)."""
+        """C_L = 2 m g cos(gamma) / (rho V^2 S cos(bank)), dimensionless (banked load factor).
+
+        ``density`` (kg/m^3), when the caller has it, replaces the ISA density of ``alt``.
+        """
         v = np.asarray(tas, dtype=float)
-        rho = atmosphere.density(alt, delta_temp)
-        load = np.cos(gamma) / np.cos(bank)
-        return 2.0 * np.asarray(mass, dtype=float) * G0 * load / (rho * v * v * self.wing_area)
+        rho = atmosphere.density(alt, delta_temp) if density is None else np.asarray(density)
+        q_s = 0.5 * rho * v * v * self.wing_area
+        return np.asarray(mass, dtype=float) * G0 * np.cos(gamma) / (np.cos(bank) * q_s)
 
     def drag_coefficient(self, cl: ArrayLike, config: ArrayLike) -> FloatArray:
         """C_D = C_D0 + C_D2 C_L^2 with the polar of configuration code ``config`` (CR/IC/AP)."""
@@ -153,13 +158,10 @@ class Bada3Performance:
         hdot = np.asarray(alt_rate, dtype=float)
         m = np.asarray(mass, dtype=float)
         rho = atmosphere.density(alt, delta_temp) if density is None else np.asarray(density)
-        q_s = 0.5 * rho * v * v * self.wing_area
-        cl = m * G0 * np.cos(gamma) / (np.cos(bank) * q_s)
-        climbing = hdot >= CLIMB_RATE
-        descending = hdot <= DESCENT_RATE
-        cd0 = np.where(climbing, self._cd0[IC], np.where(descending, self._cd0[AP], self._cd0[CR]))
-        cd2 = np.where(climbing, self._cd2[IC], np.where(descending, self._cd2[AP], self._cd2[CR]))
-        drag = (cd0 + cd2 * cl * cl) * q_s
+        cl = self.lift_coefficient(v, alt, m, gamma, bank, density=rho)
+        drag = self.drag_coefficient(cl, self.configuration(hdot)) * (
+            0.5 * rho * v * v * self.wing_area
+        )
         return drag + m * (G0 * hdot / v + np.asarray(tas_rate, dtype=float))
 
     def max_climb_thrust(

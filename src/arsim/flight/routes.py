@@ -46,28 +46,43 @@ class RouteTable:
     s_end: FloatArray = field(default_factory=lambda: np.empty(0))
     route_start: list[int] = field(default_factory=list)
     route_end: list[int] = field(default_factory=list)
-    trajectories: list[ReferenceTrajectory] = field(default_factory=list)
     wp_s: FloatArray = field(default_factory=lambda: np.empty(0))
     """Along-route distance of every waypoint of every route, m (routes end to end)."""
     wp_name: list[str] = field(default_factory=list)
     wp_start: list[int] = field(default_factory=list)
     """Index in ``wp_s`` of each route's first waypoint; its last is ``wp_start[r+1] - 1``."""
 
+    _buffers: dict[str, FloatArray] = field(default_factory=dict, repr=False)
+    """Storage with room to grow: each column above is a view of its first entries."""
+
     def add(self, trajectory: ReferenceTrajectory) -> int:
-        """Append the pieces of ``trajectory``; returns its route id."""
+        """Append the pieces of ``trajectory``; returns its route id.
+
+        Columns grow by doubling their storage, so adding N routes costs O(N) copies in
+        all, not O(N^2) as re-concatenating at each call did.
+        """
         pieces = trajectory.pieces
         start = len(self.s0)
-        for name in _COLUMNS:
-            setattr(self, name, np.concatenate((getattr(self, name), getattr(pieces, name))))
         ends = np.append(pieces.s0[1:], trajectory.length)
-        self.s_end = np.concatenate((self.s_end, ends))
+        for name in _COLUMNS:
+            self._append(name, getattr(pieces, name))
+        self._append("s_end", ends)
         self.route_start.append(start)
         self.route_end.append(len(self.s0))
-        self.trajectories.append(trajectory)
         self.wp_start.append(len(self.wp_s))
-        self.wp_s = np.concatenate((self.wp_s, trajectory.waypoint_distances))
+        self._append("wp_s", trajectory.waypoint_distances)
         self.wp_name.extend(wp.name for wp in trajectory.waypoints)
         return len(self.route_start) - 1
+
+    def _append(self, name: str, values: FloatArray) -> None:
+        used = len(getattr(self, name))
+        buffer = self._buffers.get(name)
+        if buffer is None or used + len(values) > len(buffer):
+            grown = np.empty(max(2 * (used + len(values)), 64))
+            grown[:used] = getattr(self, name)
+            self._buffers[name] = buffer = grown
+        buffer[used : used + len(values)] = values
+        setattr(self, name, buffer[: used + len(values)])
 
     def waypoint_range(self, route: int) -> tuple[int, int]:
         """Indices [first, end) of route's waypoints in ``wp_s`` and ``wp_name``."""

@@ -128,6 +128,13 @@ def test_runs_are_deterministic_and_independent(conventional: SimulationResult) 
     assert not trajectories(other).equals(trajectories(again))
 
 
+def test_run_until_leaves_no_lasting_change() -> None:
+    sim = Simulation(Scenario(spacing_s=90.0, missed_approach="none"))
+    first = sim.run(until=lambda result: len(result.landed) >= 1)
+    assert len(first.landed) == 1
+    assert sim.until is None and sim.landing_progress is None
+
+
 def test_variable_mass_burns_off(a320: Bada3Performance) -> None:
     res = Simulation(
         Scenario(

@@ -183,14 +183,19 @@ class Simulation:
     ) -> SimulationResult:
         """Fly until every aircraft has landed; ``progress(landed, total)`` after each landing.
 
-        ``until`` replaces the simulation's own stopping rule (see the class).
+        ``until`` replaces the simulation's own stopping rule (see the class) for this run
+        only: both arguments are the simulation's as it was once the run is over.
         """
         from arsim.sim.batch import Batch
 
+        saved = self.until, self.landing_progress
         if until is not None:
             self.until = until
         self.landing_progress = progress
-        return Batch([self]).run()[0]
+        try:
+            return Batch([self]).run()[0]
+        finally:
+            self.until, self.landing_progress = saved
 
     def finished(self) -> bool:
         """Every aircraft has entered and landed, or ``until`` says the run is over."""

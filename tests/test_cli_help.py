@@ -34,3 +34,16 @@ def test_every_output_takes_o_and_out(
         main([*command, "--help"])
     text = capsys.readouterr().out
     assert "--out" in text and "-o" in text
+
+
+def test_the_cli_starts_without_numpy_pandas_or_scipy() -> None:
+    """`arsim --help` stays quick: each command imports its heavy modules when it runs."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys, arsim.cli; heavy = {'numpy', 'pandas', 'scipy', 'matplotlib', 'pyBADA'}"
+        "; print(sorted(heavy & set(sys.modules)))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]"

@@ -14,7 +14,6 @@ import json
 import math
 from typing import Annotated
 
-import numpy as np
 import typer
 from rich.console import Console
 from rich.table import Table
@@ -64,6 +63,8 @@ def fuel(
     as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object.")] = False,
 ) -> None:
     """Thrust and fuel flow of one flight state (BADA 3 total-energy model, or OpenAP)."""
+    import numpy as np  # here, not at import: `arsim --help` needs none of it
+
     from arsim.performance import (
         CONFIG_NAMES,
         Bada3Performance,

@@ -34,6 +34,12 @@ POLICIES: dict[str, PolicyFactory] = {
 """Every missed-approach policy by the name scenarios and the CLI use."""
 
 
+def register_policy(name: str, factory: PolicyFactory) -> None:
+    """Make ``name`` a missed-approach policy scenarios and ``simulate --missed-approach``
+    can name; ``factory(**options)`` takes the scenario's options it needs (``**_`` the rest)."""
+    POLICIES[name] = factory
+
+
 def make_policy(name: str, **options: Any) -> MissedApproachPolicy:
     """The policy ``name`` made with ``options`` (each factory takes what it needs)."""
     return POLICIES[name](**options)

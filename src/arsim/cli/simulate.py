@@ -10,7 +10,6 @@ from rich.console import Console
 
 from arsim.cli import options
 from arsim.cli.progress import progress_lines
-from arsim.errors import ArsimUserError
 from arsim.units import NM
 
 
@@ -85,10 +84,6 @@ def simulate(
     from arsim.sim import Scenario, Simulation, SimulationError, write_outputs
     from arsim.sim.scenario import MissedApproachName
 
-    if missed_approach not in ("conventional", "ars", "none"):
-        raise ArsimUserError(
-            f"must be conventional, ars or none, got {missed_approach!r}", field="--missed-approach"
-        )
     check_output_dir(
         out, "--out", writes=(*RUN_FILES, "maneuver.png"), owner=is_simulate_output, force=force
     )

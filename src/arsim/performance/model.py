@@ -7,6 +7,7 @@ performance layer knows which one runs.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
 from typing import Literal, Protocol
 
@@ -16,7 +17,6 @@ from arsim.errors import InputRangeError
 
 FloatArray = npt.NDArray
 PerformanceName = Literal["bada3", "openap"]
-MODELS = ("bada3", "openap")
 
 
 class AircraftData(Protocol):
@@ -83,20 +83,43 @@ class PerformanceModel(Protocol):
     ) -> FloatArray: ...  # fmt: skip
 
 
+Loader = Callable[[str, "str | Path | None"], "PerformanceModel"]
+"""``loader(aircraft, data_dir)``: the model of ``aircraft``, from ``data_dir`` if given."""
+
+
+def _bada3(aircraft: str, bada_dir: str | Path | None) -> PerformanceModel:
+    from arsim.performance.bada3 import Bada3Performance
+
+    return Bada3Performance.load(aircraft, bada_dir)
+
+
+def _openap(aircraft: str, bada_dir: str | Path | None) -> PerformanceModel:
+    if bada_dir is not None:
+        raise InputRangeError("is for BADA 3 files; OpenAP needs none", field="bada_dir")
+    from arsim.performance.openap_model import OpenapPerformance
+
+    return OpenapPerformance.load(aircraft)
+
+
+LOADERS: dict[str, Loader] = {"bada3": _bada3, "openap": _openap}
+"""Every performance model by the name scenarios, sweep specs and the CLI use."""
+
+MODELS = tuple(LOADERS)
+"""The names of the bundled models (``LOADERS`` may hold more once some are registered)."""
+
+
+def register_performance(name: str, loader: Loader) -> None:
+    """Make ``name`` a performance model every scenario, sweep and command can name."""
+    LOADERS[name] = loader
+
+
 def load_performance(
     name: str = "bada3", aircraft: str = "A320", bada_dir: str | Path | None = None
 ) -> PerformanceModel:
-    """The performance model ``name`` (``bada3`` or ``openap``) of ``aircraft``."""
-    if name == "bada3":
-        from arsim.performance.bada3 import Bada3Performance
-
-        return Bada3Performance.load(aircraft, bada_dir)
-    if name == "openap":
-        if bada_dir is not None:
-            raise InputRangeError("is for BADA 3 files; OpenAP needs none", field="bada_dir")
-        from arsim.performance.openap_model import OpenapPerformance
-
-        return OpenapPerformance.load(aircraft)
-    raise InputRangeError(
-        f"must be one of {', '.join(MODELS)}, got {name!r}", field="performance"
-    )
+    """The performance model ``name`` (a key of ``LOADERS``) of ``aircraft``."""
+    loader = LOADERS.get(name)
+    if loader is None:
+        raise InputRangeError(
+            f"must be one of {', '.join(LOADERS)}, got {name!r}", field="performance"
+        )
+    return loader(aircraft, bada_dir)

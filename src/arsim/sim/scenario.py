@@ -96,9 +96,11 @@ class Scenario:
         check_range(self.spacing_jitter_s, 0.0, MAX_SPACING_S, "spacing_jitter_s", "s")
         if self.mass_kg is not None:
             check_range(self.mass_kg, 1.0, 1e6, "mass_kg", "kg")
-        if self.missed_approach not in ("conventional", "ars", "none"):
+        from arsim.atc.policies import POLICIES
+
+        if self.missed_approach != "none" and self.missed_approach not in POLICIES:
             raise InputRangeError(
-                f"must be conventional, ars or none, got {self.missed_approach!r}",
+                f"must be {', '.join(POLICIES)} or none, got {self.missed_approach!r}",
                 field="missed_approach",
             )
         if self.gap not in ("designated", "any"):
@@ -107,9 +109,11 @@ class Scenario:
             raise InputRangeError(
                 f"must be performance or linear, got {self.go_around!r}", field="go_around"
             )
-        if self.performance not in ("bada3", "openap"):
+        from arsim.performance.model import LOADERS
+
+        if self.performance not in LOADERS:
             raise InputRangeError(
-                f"must be bada3 or openap, got {self.performance!r}", field="performance"
+                f"must be {' or '.join(LOADERS)}, got {self.performance!r}", field="performance"
             )
         if self.missed_index < 0 or self.after_gap < 1:
             raise InputRangeError("needs missed_index >= 0 and after_gap >= 1", field="scenario")

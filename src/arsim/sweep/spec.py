@@ -18,7 +18,7 @@ from __future__ import annotations
 import json
 import math
 from pathlib import Path
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any
 
 from pydantic import (
     BaseModel,
@@ -254,7 +254,7 @@ class SweepSpec(_Model):
     procedure: str = "lemg-rwy13"
     """Bundled procedure name, or a procedure file (relative to the spec's directory)."""
     aircraft: str = "A320"
-    performance: Literal["bada3", "openap"] = "bada3"
+    performance: str = "bada3"
     bada_dir: str | None = None
     """Directory of BADA 3 files (relative to the spec's directory); default: demo data."""
     seed: int = Field(0, ge=0)

@@ -1,0 +1,41 @@
+"""Tolerances, sizes and names the separation modules share."""
+
+from __future__ import annotations
+
+import numpy as np
+import numpy.typing as npt
+
+FloatArray = npt.NDArray[np.float64]
+IntArray = npt.NDArray[np.intp]
+BoolArray = npt.NDArray[np.bool_]
+
+PAIR_CHUNK = 2_000_000
+"""Most pairs judged in one vectorized block (about 100 MB of temporaries); a record with
+more pairs than this (over 2000 aircraft at once) is still judged as one block."""
+
+DEFAULT_TIME_TOLERANCE_S = 10.0
+"""Default tolerance on Ts for the time rule, s: about 0.4 NM at a 75 m/s final approach
+speed, above the few seconds by which flown aircraft lag their 4D reference (issue 4
+accepts threshold spacing within a few seconds of Ts) plus the 1 s record quantization,
+and a third of the 30 s step between the paper's Ts values, so a pair squeezed by one
+step of the flow is still flagged."""
+
+CONFLICT_COLUMNS = [
+    "aircraft_a",
+    "aircraft_b",
+    "rule",
+    "t_start_s",
+    "t_end_s",
+    "n_records",
+    "min_horizontal_nm",
+    "min_vertical_ft",
+    "min_time_spacing_s",
+]
+"""Columns of :attr:`SeparationReport.conflicts`, one row per conflict episode."""
+
+ROUNDING_M = 1e-3
+"""A distance within this of a minimum (m) counts as at the minimum, i.e. separated, so
+that levels 1000 ft apart stored in metres (304.79999... m) are not flagged by rounding."""
+
+_DISTANCE, _TIME = 0, 1
+_RULE_NAMES = np.array(["distance", "time"], dtype=object)

@@ -1,0 +1,287 @@
+"""Judging the records: the monitor fed record by record, and the checks of whole tables."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+import pandas as pd
+
+from arsim.atc.separation.constants import _DISTANCE, _RULE_NAMES, _TIME, ROUNDING_M, BoolArray
+from arsim.atc.separation.history import _FinalHistory
+from arsim.atc.separation.minima import SeparationMinima, SeparationReport, _empty_conflicts
+from arsim.atc.separation.pairs import _chunks, _pair_indices, _prepare
+from arsim.units import FT, NM
+
+
+@dataclass(eq=False)
+class SeparationMonitor:
+    """Separation judged record by record during a run; :meth:`report` at any time.
+
+    Each :meth:`update` takes one or more records (all later than those already given);
+    episodes merge across updates. ``exclude`` lists aircraft ids never judged (e.g. the
+    ARS ghost, which is virtual and cannot be in conflict). With the ``"history"`` spacing
+    the monitor keeps each aircraft's records of its current stint on final (only those
+    that bring it closer to the threshold) across updates, so judging record by record
+    gives the same spacings as judging all records at once.
+    """
+
+    minima: SeparationMinima = field(default_factory=SeparationMinima)
+    exclude: Iterable[object] = ()
+    only: object | None = None
+    """Judge only the pairs that include this aircraft (all aircraft still make the
+    history the time rule reads): a planner checking one aircraft's new route."""
+    _exclude: npt.NDArray[Any] = field(init=False, repr=False)
+    _last_t: float = field(default=-math.inf, init=False, repr=False)
+    _n_records: int = field(default=0, init=False, repr=False)
+    _pair_records: int = field(default=0, init=False, repr=False)
+    _min_h2: float = field(default=math.inf, init=False, repr=False)
+    _min_dv: float = field(default=math.inf, init=False, repr=False)
+    _min_spacing: float = field(default=math.inf, init=False, repr=False)
+    _samples: list[dict[str, npt.NDArray[Any]]] = field(
+        default_factory=list, init=False, repr=False
+    )
+    _history: _FinalHistory = field(default_factory=_FinalHistory, init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        self._exclude = np.asarray(list(self.exclude))
+
+    def update(
+        self,
+        t_s: npt.ArrayLike,
+        aircraft: npt.ArrayLike,
+        x_m: npt.ArrayLike,
+        y_m: npt.ArrayLike,
+        alt_m: npt.ArrayLike,
+        *,
+        on_final: npt.ArrayLike | None = None,
+        dist_to_threshold_m: npt.ArrayLike | None = None,
+        speed_mps: npt.ArrayLike | None = None,
+        ghost: npt.ArrayLike | None = None,
+    ) -> None:
+        """Judge records given as arrays of one row per aircraft per record time.
+
+        t_s (s), x_m, y_m, alt_m (m) and aircraft ids (all int or all str); for the time
+        rule ``on_final`` (bool), ``dist_to_threshold_m`` (m along track) and
+        ``speed_mps`` (m/s along track, ground speed) where on final; ``ghost`` (bool)
+        rows are ignored. Raises ValueError on non-finite data, two rows of one aircraft
+        at one time, or a time not later than the previous update's.
+        """
+        m = self.minima
+        time_rule = m.time_s is not None
+        recs = _prepare(
+            t_s, aircraft, x_m, y_m, alt_m, on_final, dist_to_threshold_m, speed_mps, ghost,
+            self._exclude, time_rule,
+        )  # fmt: skip
+        if recs.t.size == 0:
+            return
+        if recs.t[0] <= self._last_t:
+            raise ValueError(
+                f"record time {recs.t[0]} s is not after the previous update's {self._last_t} s"
+            )
+        h_min2 = (m.horizontal_nm * NM - ROUNDING_M) ** 2
+        v_min = m.vertical_ft * FT - ROUNDING_M
+        t_limit = (m.time_s - m.time_tolerance_s) if m.time_s is not None else -math.inf
+        counts = recs.counts
+        stint_of = None
+        if recs.final is not None and recs.dist is not None and m.spacing == "history":
+            stint_of = self._history.record(recs.ids, recs.t, recs.final, recs.dist)
+        pairs_per_group = counts * (counts - 1) // 2
+        for lo, hi in _chunks(pairs_per_group):
+            i, j, group = _pair_indices(counts, lo, hi, recs.starts)
+            if self.only is not None:
+                mine = (recs.ids[i] == self.only) | (recs.ids[j] == self.only)
+                i, j, group = i[mine], j[mine], group[mine]
+            self._pair_records += i.size
+            if i.size == 0:
+                continue
+            dv = np.abs(recs.alt[j] - recs.alt[i])
+            h2 = np.square(recs.x[j] - recs.x[i]) + np.square(recs.y[j] - recs.y[i])
+            spacing = np.full(i.size, np.nan)
+            if recs.final is not None and recs.dist is not None and recs.speed is not None:
+                timed = recs.final[i] & recs.final[j]
+                ti, tj = i[timed], j[timed]
+                di, dj = recs.dist[ti], recs.dist[tj]
+                # The follower is the aircraft farther from the threshold (ties: either,
+                # the spacing is then 0 whatever the speed).
+                follower = np.where(di >= dj, ti, tj)
+                v = recs.speed[follower]
+                if m.spacing == "mean":
+                    v = 0.5 * (recs.speed[ti] + recs.speed[tj])
+                gap_s = np.abs(di - dj) / v
+                if stint_of is not None:
+                    leader = np.where(di >= dj, tj, ti)
+                    tau = self._history.time_at(
+                        stint_of[leader],
+                        recs.dist[follower],
+                        v,
+                        stint_of[follower],
+                        recs.t[follower],
+                    )
+                    gap_s = recs.t[follower] - tau
+                spacing[timed] = gap_s
+                if timed.any():
+                    self._min_spacing = min(self._min_spacing, float(spacing[timed].min()))
+                by_distance = ~timed
+            else:
+                timed = np.zeros(i.size, dtype=bool)
+                by_distance = np.ones(i.size, dtype=bool)
+            close_v = by_distance & (dv < v_min)
+            close_h = by_distance & (h2 < h_min2)
+            if close_v.any():
+                self._min_h2 = min(self._min_h2, float(h2[close_v].min()))
+            if close_h.any():
+                self._min_dv = min(self._min_dv, float(dv[close_h].min()))
+            conflict = (close_v & close_h) | (timed & (spacing < t_limit))
+            if conflict.any():
+                k = np.flatnonzero(conflict)
+                self._samples.append(
+                    {
+                        "a": recs.ids[i[k]],
+                        "b": recs.ids[j[k]],
+                        "rule": np.where(timed[k], _TIME, _DISTANCE),
+                        "record": self._n_records + group[k],
+                        "t": recs.t[i[k]],
+                        "h": np.sqrt(h2[k]),
+                        "v": dv[k],
+                        "spacing": spacing[k],
+                    }
+                )
+        self._history.prune()
+        self._n_records += counts.size
+        self._last_t = float(recs.t[-1])
+
+    def report(self) -> SeparationReport:
+        """The minima and the conflict episodes of everything given so far."""
+        return SeparationReport(
+            minima=self.minima,
+            min_horizontal_nm=math.sqrt(self._min_h2) / NM if self._min_h2 < math.inf else math.nan,
+            min_vertical_ft=self._min_dv / FT if self._min_dv < math.inf else math.nan,
+            min_time_spacing_s=self._min_spacing if self._min_spacing < math.inf else math.nan,
+            conflicts=_episodes(self._samples),
+            pair_records=self._pair_records,
+        )
+
+
+def _episodes(samples: list[dict[str, npt.NDArray[Any]]]) -> pd.DataFrame:
+    """Merge conflict samples into episodes: same pair, same rule, consecutive records.
+
+    "Consecutive" counts distinct record times of the input, so a record at which the pair
+    is separated, or at which one of the two is absent, ends an episode; a stretch of time
+    with no record at all does not (there is nothing to say the conflict stopped).
+    Sorted and reduced with numpy (a planner judges many candidate routes).
+    """
+    if not samples:
+        return _empty_conflicts()
+    col = {key: np.concatenate([part[key] for part in samples]) for key in samples[0]}
+    a_code, a_ids = pd.factorize(col["a"], sort=True)
+    b_code, b_ids = pd.factorize(col["b"], sort=True)
+    order = np.lexsort((col["record"], col["rule"], b_code, a_code))
+    a_code, b_code = a_code[order], b_code[order]
+    rule, record = col["rule"][order], col["record"][order]
+    new = np.ones(order.size, dtype=bool)
+    new[1:] = (
+        (a_code[1:] != a_code[:-1])
+        | (b_code[1:] != b_code[:-1])
+        | (rule[1:] != rule[:-1])
+        | (record[1:] != record[:-1] + 1)
+    )
+    starts = np.flatnonzero(new)
+    t, h, v, spacing = (col[k][order] for k in ("t", "h", "v", "spacing"))
+    with np.errstate(invalid="ignore"):  # an all-NaN spacing stays NaN
+        min_spacing = np.fmin.reduceat(spacing, starts)
+    out = pd.DataFrame(
+        {
+            "aircraft_a": np.asarray(a_ids, dtype=object)[a_code[starts]],
+            "aircraft_b": np.asarray(b_ids, dtype=object)[b_code[starts]],
+            "rule": _RULE_NAMES[rule[starts]],
+            "t_start_s": np.minimum.reduceat(t, starts).astype(float),
+            "t_end_s": np.maximum.reduceat(t, starts).astype(float),
+            "n_records": np.diff(np.append(starts, order.size)).astype(np.int64),
+            "min_horizontal_nm": np.minimum.reduceat(h, starts) / NM,
+            "min_vertical_ft": np.minimum.reduceat(v, starts) / FT,
+            "min_time_spacing_s": min_spacing.astype(float),
+        }
+    )
+    out = out.sort_values(["t_start_s", "aircraft_a", "aircraft_b", "rule"], kind="stable")
+    return out.reset_index(drop=True)
+
+
+def check_separation_arrays(
+    t_s: npt.ArrayLike,
+    aircraft: npt.ArrayLike,
+    x_m: npt.ArrayLike,
+    y_m: npt.ArrayLike,
+    alt_m: npt.ArrayLike,
+    *,
+    on_final: npt.ArrayLike | None = None,
+    dist_to_threshold_m: npt.ArrayLike | None = None,
+    speed_mps: npt.ArrayLike | None = None,
+    ghost: npt.ArrayLike | None = None,
+    minima: SeparationMinima | None = None,
+    exclude: Iterable[object] = (),
+    only: object | None = None,
+) -> SeparationReport:
+    """Judge all records at once from plain arrays (see :meth:`SeparationMonitor.update`).
+
+    Rows may come in any order; ``minima`` defaults to 3 NM / 1000 ft with no time rule;
+    ``only``: judge only the pairs that include that aircraft.
+    """
+    monitor = SeparationMonitor(minima or SeparationMinima(), exclude=exclude, only=only)
+    monitor.update(
+        t_s, aircraft, x_m, y_m, alt_m,
+        on_final=on_final, dist_to_threshold_m=dist_to_threshold_m, speed_mps=speed_mps,
+        ghost=ghost,
+    )  # fmt: skip
+    return monitor.report()
+
+
+def _flag(records: pd.DataFrame, column: str) -> BoolArray | None:
+    """A bool column as an array, missing values (rows from a table without it) False."""
+    if column not in records:
+        return None
+    values: BoolArray = records[column].astype("boolean").fillna(False).to_numpy(dtype=bool)
+    return values
+
+
+def check_separation(
+    records: pd.DataFrame,
+    minima: SeparationMinima | None = None,
+    *,
+    exclude: Iterable[object] = (),
+) -> SeparationReport:
+    """Judge a table of records: one row per aircraft per record time, any row order.
+
+    Required columns: ``aircraft``, ``t_s`` (s), ``x_m``, ``y_m``, ``alt_m`` (m). The time
+    rule (``minima.time_s`` set) uses ``on_final`` (bool), ``dist_to_threshold_m`` (m)
+    and ``gs_mps`` (m/s), or ``tas_mps`` when there is no ground speed (equal without
+    wind); records without ``on_final`` are all judged by distance. Rows with a true
+    ``ghost`` column, and aircraft in ``exclude``, are ignored. A missing value in
+    ``on_final`` or ``ghost`` (a row from a table without the column) counts as False.
+    """
+    missing = [c for c in ("aircraft", "t_s", "x_m", "y_m", "alt_m") if c not in records]
+    m = minima or SeparationMinima()
+    on_final = _flag(records, "on_final")
+    dist = speed = None
+    if m.time_s is not None and on_final is not None:
+        speed_col = "gs_mps" if "gs_mps" in records else "tas_mps"
+        missing += [c for c in ("dist_to_threshold_m", speed_col) if c not in records]
+        if not missing:
+            dist = records["dist_to_threshold_m"].to_numpy(dtype=float)
+            speed = records[speed_col].to_numpy(dtype=float)
+    if missing:
+        raise ValueError(f"records lack column(s): {', '.join(missing)}")
+    ghost = _flag(records, "ghost")
+    return check_separation_arrays(
+        records["t_s"].to_numpy(dtype=float),
+        records["aircraft"].to_numpy(),
+        records["x_m"].to_numpy(dtype=float),
+        records["y_m"].to_numpy(dtype=float),
+        records["alt_m"].to_numpy(dtype=float),
+        on_final=on_final, dist_to_threshold_m=dist, speed_mps=speed, ghost=ghost,
+        minima=m, exclude=exclude,
+    )  # fmt: skip

@@ -125,7 +125,7 @@ def _edit_summary(work: Path, **values: object) -> None:
     ("edit", "field"),
     [({"procedure": 5}, "procedure"), ({"missed_aircraft": "two"}, "missed_aircraft"),
      ({"entry_times_s": "soon"}, "entry_times_s"), ({"missed_approach": "teleport"},
-     "missed_approach")],
+     "missed_approach"), ({"format_version": 99}, "format_version")],
 )  # fmt: skip
 @pytest.mark.parametrize("command", ["export", "report"])
 def test_a_damaged_summary_names_its_field(
@@ -134,6 +134,13 @@ def test_a_damaged_summary_names_its_field(
     _edit_summary(work, **edit)
     out = ("-f", "kml", "-o", "a.kml") if command == "export" else ("-o", "a.html")
     _refused_and_unchanged(work, command, "runs/ok", *out, words=("summary.json", field))
+
+
+def test_a_run_states_its_format_version(finished_run: Path) -> None:
+    from arsim.rundir import FORMAT_VERSION
+
+    summary = json.loads((finished_run / "summary.json").read_text())
+    assert summary["format_version"] == FORMAT_VERSION
 
 
 def test_a_summary_that_is_not_json_is_one_line(work: Path) -> None:

@@ -13,7 +13,7 @@ import math
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
 from arsim.bounds import MAX_INPUT_FILE_BYTES
 from arsim.errors import ArsimUserError
@@ -23,6 +23,9 @@ TRAJECTORIES = "trajectories.parquet"
 RUN_FILES = (TRAJECTORIES, SUMMARY)
 GHOST_ID = -1
 """Aircraft id of the ARS ghost in the records (it is not an aircraft of the flow)."""
+FORMAT_VERSION = 1
+"""Version of the run directory's format, written as ``format_version`` in summary.json
+(absent: written before versions, read as 1). Raise it when a field changes meaning."""
 
 REQUIRED_COLUMNS = (
     *("aircraft", "t_s", "x_m", "y_m", "lat", "lon", "alt_m"),
@@ -61,6 +64,7 @@ class Reinjection(_Model):
 class RunSummary(_Model):
     """The fields of summary.json that are read back (the file holds more)."""
 
+    format_version: int = 1
     procedure: str = Field(min_length=1)
     missed_approach: Policy
     missed_approach_flown: Policy | None = None
@@ -76,6 +80,16 @@ class RunSummary(_Model):
     clearance: list[str] = []
     clearance_waypoints: list[WaypointRecord] | None = None
     reinjection: Reinjection | None = None
+
+    @field_validator("format_version")
+    @classmethod
+    def _known_version(cls, value: int) -> int:
+        if not 1 <= value <= FORMAT_VERSION:
+            raise ValueError(
+                f"format {value} is not one this arsim reads (1 to {FORMAT_VERSION}): "
+                "written by another version of arsim"
+            )
+        return value
 
 
 def read_summary(path: Path) -> dict[str, Any]:

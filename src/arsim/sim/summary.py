@@ -13,7 +13,7 @@ import pandas as pd
 from arsim.atc import SeparationMinima, check_separation
 from arsim.atomic import atomic_write, atomic_write_bytes
 from arsim.performance import co2_from_fuel
-from arsim.rundir import GHOST_ID, SUMMARY, TRAJECTORIES
+from arsim.rundir import FORMAT_VERSION, GHOST_ID, SUMMARY, TRAJECTORIES
 from arsim.sim.engine import PHASE_NAMES, SimulationResult
 
 
@@ -144,7 +144,8 @@ def write_outputs(result: SimulationResult, out_dir: Path) -> dict[str, Any]:
     summary = summarize(result, df)
     out_dir.mkdir(parents=True, exist_ok=True)
     atomic_write(out_dir / TRAJECTORIES, lambda fh: df.to_parquet(fh, index=False))
-    text = json.dumps(_finite(summary), indent=2, allow_nan=False) + "\n"
+    written = {"format_version": FORMAT_VERSION, **summary}
+    text = json.dumps(_finite(written), indent=2, allow_nan=False) + "\n"
     atomic_write_bytes(out_dir / SUMMARY, text.encode())
     return summary
 

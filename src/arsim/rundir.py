@@ -15,7 +15,6 @@ from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
-from arsim.bounds import MAX_INPUT_FILE_BYTES
 from arsim.errors import ArsimUserError
 
 SUMMARY = "summary.json"
@@ -94,19 +93,16 @@ class RunSummary(_Model):
 
 def read_summary(path: Path) -> dict[str, Any]:
     """The summary.json at ``path``, validated by :class:`RunSummary`; one line if not."""
-    from arsim.specfile import first_error
+    from arsim.specfile import first_error, read_text
 
     where = str(path)
+    text = read_text(path, where, kind="a run summary")  # a regular UTF-8 file, size-bounded
     try:
-        if path.stat().st_size > MAX_INPUT_FILE_BYTES:
-            raise ArsimUserError(
-                f"is larger than {MAX_INPUT_FILE_BYTES // 2**20} MiB: not a run summary",
-                source=where,
-            )
-        summary = json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, ValueError) as exc:
-        reason = getattr(exc, "strerror", None) or str(exc).splitlines()[0]
-        raise ArsimUserError(f"cannot be read as JSON: {reason}", source=where) from None
+        summary = json.loads(text)
+    except ValueError as exc:
+        raise ArsimUserError(
+            f"cannot be read as JSON: {str(exc).splitlines()[0]}", source=where
+        ) from None
     if not isinstance(summary, dict):
         raise ArsimUserError("is not a JSON object (not written by arsim simulate?)", source=where)
     try:

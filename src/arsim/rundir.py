@@ -63,7 +63,7 @@ class Reinjection(_Model):
 class RunSummary(_Model):
     """The fields of summary.json that are read back (the file holds more)."""
 
-    format_version: int = 1
+    format_version: int = Field(1, strict=True)
     procedure: str = Field(min_length=1)
     missed_approach: Policy
     missed_approach_flown: Policy | None = None

@@ -80,6 +80,13 @@ def test_a_batch_may_mix_performance_models_but_shares_one_step() -> None:
         Batch([])
 
 
+def test_a_batch_flies_once() -> None:
+    batch = Batch([Simulation(Scenario(missed_approach="none", after_gap=1), performance=PERF)])
+    batch.run()
+    with pytest.raises(RuntimeError, match="flies once"):
+        batch.run()
+
+
 def test_landing_progress_of_a_single_run() -> None:
     seen: list[tuple[int, int]] = []
     Simulation(Scenario(missed_approach="none"), performance=PERF).run(

@@ -14,6 +14,7 @@ from arsim.sim import (
     summarize,
     trajectories,
 )
+from arsim.sim.scenario_run import ScenarioRun
 from arsim.units import NM
 
 
@@ -132,7 +133,22 @@ def test_run_until_leaves_no_lasting_change() -> None:
     sim = Simulation(Scenario(spacing_s=90.0, missed_approach="none"))
     first = sim.run(until=lambda result: len(result.landed) >= 1)
     assert len(first.landed) == 1
-    assert sim.until is None and sim.landing_progress is None
+    assert sim.until is None
+    assert len(sim.run().landed) == sim.n  # the stopping rule was that run's only
+
+
+def test_a_simulation_flies_again_as_it_flew_the_first_time() -> None:
+    """Nothing of a run stays in its Simulation: references, entries, results are the run's.
+
+    (Before ScenarioRun, a second run() found the landed aircraft's references gone and
+    failed with "still airborne".)
+    """
+    sim = Simulation(Scenario(spacing_s=90.0, aircraft_to_gap=4, missed_approach="ars"))
+    first, second = sim.run(), sim.run()
+    pd.testing.assert_frame_equal(trajectories(second), trajectories(first))
+    assert summarize(second) == summarize(first)
+    assert first.delays == second.delays and first.landed == second.landed
+    assert all(ref is not None for ref in sim.references)
 
 
 def test_variable_mass_burns_off(a320: Bada3Performance) -> None:
@@ -150,13 +166,17 @@ def test_variable_mass_burns_off(a320: Bada3Performance) -> None:
     assert last.mass_kg == pytest.approx(a320.reference_mass - last.fuel_kg, rel=1e-6)
 
 
-class _Broken(Simulation):
-    """A scenario whose first aircraft appears nowhere (a NaN position)."""
+class _BrokenRun(ScenarioRun):
+    """A flight whose first aircraft appears nowhere (a NaN position)."""
 
     def spawn(self, i: int, t: float) -> None:
         super().spawn(i, t)
         if i == 0:
             self.fleet.x[self.base] = np.nan
+
+
+class _Broken(Simulation):
+    flown_by = _BrokenRun
 
 
 def test_non_physical_state_is_an_error_naming_the_aircraft() -> None:

@@ -17,8 +17,9 @@ from collections.abc import Callable, Sequence
 import numpy as np
 
 from arsim.flight import Fleet, RouteTable
-from arsim.sim.engine import EngineArrays, Simulation, SimulationError, SimulationResult
+from arsim.sim.engine import Simulation, SimulationError, SimulationResult
 from arsim.sim.records import RECORD_LEVELS, RecordBuffer
+from arsim.sim.scenario_run import EngineArrays
 
 
 class Batch:
@@ -52,9 +53,12 @@ class Batch:
             constant_mass=first.scenario.constant_mass,
         )
         self.arrays = EngineArrays(self.fleet.n)
-        for sim, base in zip(simulations, self.base, strict=True):
-            sim.bind(self.fleet, self.routes, int(base), self.arrays)
-        self.arrays.entry[:] = np.concatenate([sim.flow.entry_times for sim in simulations])
+        self.runs = [
+            sim.flown_by(sim, self.fleet, self.routes, int(base), self.arrays)
+            for sim, base in zip(simulations, self.base, strict=True)
+        ]
+        """Each simulation's flight in this batch (its events, its result)."""
+        self._flown = False
         self.entry = self.arrays.entry
         levels = [sim.record for sim in simulations]
         self.recorded = np.repeat([level != "none" for level in levels], sizes)
@@ -76,13 +80,16 @@ class Batch:
         the flow) raises :class:`SimulationError` at once when ``strict``; otherwise it
         stops, its result carries the ``error``, and the others go on.
         """
-        sims, f, a = self.simulations, self.fleet, self.arrays
-        dt = sims[0].scenario.dt_s
+        if self._flown:
+            raise RuntimeError("a batch flies once: make a new Batch to fly its simulations again")
+        self._flown = True
+        runs, f, a = self.runs, self.fleet, self.arrays
+        dt = runs[0].scenario.dt_s
         per_record = round(1.0 / dt)
         records = RecordBuffer(self.record_fields)
         recorded = None if self.recorded.all() else self.recorded
-        done = np.zeros(len(sims), dtype=bool)
-        t_limit = np.array([sim.t_limit for sim in sims])
+        done = np.zeros(len(runs), dtype=bool)
+        t_limit = np.array([sim.t_limit for sim in self.simulations])
         spawned = a.spawned
         next_due, step = float(self.entry.min()), 0
         while True:
@@ -96,7 +103,7 @@ class Batch:
                     spawned[g] = True
                     k = int(self.owner[g])
                     if not done[k]:
-                        sims[k].spawn(int(g) - int(self.base[k]), t)
+                        runs[k].spawn(int(g) - int(self.base[k]), t)
                 waiting = self.entry[~spawned]
                 next_due = float(waiting.min()) if waiting.size else np.inf
             s_before, fuel_before = f.progress(), f.fuel.copy()
@@ -111,11 +118,11 @@ class Batch:
                 records.append(t, f, a.phase, self.routes, a.final_start, a.climb_end,
                                a.climb_d0, a.trail_rules, recorded)  # fmt: skip
             for k in touched:
-                if not done[k] and sims[k].finished():
+                if not done[k] and runs[k].finished():
                     done[k] = True
                     self._stop(k)
                     if progress is not None:
-                        progress(int(done.sum()), len(sims))
+                        progress(int(done.sum()), len(runs))
             late = ~done & (t > t_limit)
             for late_k in np.flatnonzero(late):
                 k = int(late_k)
@@ -124,9 +131,9 @@ class Batch:
                 done[k] = True
             if done.all():
                 break
-        for sim, buffer in zip(sims, records.split(self.owner, self.base), strict=True):
-            sim.result.records = buffer
-        return [sim.result for sim in sims]
+        for run, buffer in zip(runs, records.split(self.owner, self.base), strict=True):
+            run.result.records = buffer
+        return [run.result for run in runs]
 
     # -- helpers ------------------------------------------------------------------------
 
@@ -156,9 +163,9 @@ class Batch:
                 fuel = float(fuel_before[g] + frac * (f.fuel[g] - fuel_before[g]))
                 a.next_wp[g] += 1
                 last = w == a.wp_end[g] - 1
-                sim = self.simulations[k]
-                sim.now = t
-                sim.passed(g - int(self.base[k]), routes.wp_name[w], t_cross, fuel, last)
+                run = self.runs[k]
+                run.now = t
+                run.passed(g - int(self.base[k]), routes.wp_name[w], t_cross, fuel, last)
                 touched.add(k)
 
     def _non_physical(self) -> dict[int, int]:
@@ -174,15 +181,14 @@ class Batch:
 
     def _local(self, k: int) -> list[int]:
         """Local indices of scenario k's active aircraft."""
-        base, n = int(self.base[k]), self.simulations[k].n
+        base, n = int(self.base[k]), self.runs[k].n
         return [int(i) for i in np.flatnonzero(self.fleet.active[base : base + n])]
 
     def _stop(self, k: int) -> None:
         """Scenario k is over: its aircraft leave the fleet and no more of them enter."""
-        sim = self.simulations[k]
-        base = int(self.base[k])
-        self.fleet.retire(slice(base, base + sim.n))
-        for g in range(base, base + sim.n):
+        base, n = int(self.base[k]), self.runs[k].n
+        self.fleet.retire(slice(base, base + n))
+        for g in range(base, base + n):
             self.arrays.trail_rules.pop(g, None)
 
     def _fail(self, k: int, message: str, strict: bool) -> None:
@@ -191,5 +197,5 @@ class Batch:
             message = f"scenario {k}: {message}"
         if strict:
             raise SimulationError(message)
-        self.simulations[k].result.error = message
+        self.runs[k].result.error = message
         self._stop(k)

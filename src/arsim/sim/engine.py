@@ -1,12 +1,11 @@
-"""One scenario in the engine: its flow, its ATC, and what happens to its aircraft.
+"""One scenario, prepared to fly: its procedure, performance models, flow and ATC.
 
-A :class:`Simulation` is one scenario's layer over the engine's shared arrays: it spawns
-its aircraft, handles the events of its aircraft (a waypoint passed, the aborting
-aircraft reaching the MAPt: ATC gives it a clearance and a new reference; a landing) and
-keeps its result. The time loop itself is :class:`arsim.sim.batch.Batch`, which advances
-the aircraft of many scenarios in one :class:`~arsim.flight.Fleet`; ``Simulation.run()``
-is a batch of one. No global state: everything lives in these two objects. What a run
-produces (:class:`SimulationResult`, its :class:`Event` list) is in
+A :class:`Simulation` is built ready to run and does not change when it runs:
+``Simulation(scenario).run()`` flies it (a :class:`~arsim.sim.batch.Batch` of one), and
+running it again flies the same. What changes as it flies (its aircraft in the engine's
+arrays, the events handled, the result) belongs to the
+:class:`~arsim.sim.scenario_run.ScenarioRun` each batch makes for it. No global state.
+What a run produces (:class:`SimulationResult`, its :class:`Event` list) is in
 :mod:`arsim.sim.result`, re-exported here.
 """
 
@@ -14,33 +13,33 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass, replace
+from dataclasses import replace
 
 import numpy as np
 
 from arsim.airspace import Procedure, load_procedure
-from arsim.atc.missed_approach import (
-    MissedApproachContext,
-    MissedApproachPolicy,
-    TrailRule,
-)
+from arsim.atc.missed_approach import MissedApproachPolicy
 from arsim.atc.policies import make_policy
 from arsim.atc.separation.wake import PairSpacing
 from arsim.errors import ArsimUserError
-from arsim.flight import Fleet, FlightLimits, RouteTable
+from arsim.flight import FlightLimits
 from arsim.paths import ReferenceTrajectory
-from arsim.paths.go_around import with_go_around
 from arsim.performance import PerformanceModel, load_performance
 from arsim.performance.envelope import check_procedure
 from arsim.sim.fleet_mix import load_type_model
-from arsim.sim.records import RECORD_LEVELS, RecordBuffer
+from arsim.sim.records import RECORD_LEVELS
 from arsim.sim.result import Event, SimulationError, SimulationResult
 from arsim.sim.scenario import Scenario
+from arsim.sim.scenario_run import (
+    APPROACH,
+    MISSED_APPROACH,
+    PHASE_NAMES,
+    REINJECTION,
+    EngineArrays,
+    ScenarioRun,
+)
 from arsim.sim.traffic import arrival_flow
 from arsim.wind import wind_from
-
-APPROACH, MISSED_APPROACH, REINJECTION = 0, 1, 2
-PHASE_NAMES = {APPROACH: "approach", MISSED_APPROACH: "missed_approach", REINJECTION: "reinjection"}
 
 
 class Simulation:
@@ -54,7 +53,12 @@ class Simulation:
     ``record``: what the 1 Hz records keep (:data:`~arsim.sim.records.RECORD_LEVELS`):
     ``all`` (the trajectories), ``separation`` (what the separation monitor reads, for
     a study that counts conflicts but keeps no trajectories) or ``none``.
+
+    ``flown_by``: the class each batch flies it with (a subclass of
+    :class:`~arsim.sim.scenario_run.ScenarioRun` changes how its events are handled).
     """
+
+    flown_by: type[ScenarioRun] = ScenarioRun
 
     def __init__(
         self,
@@ -111,7 +115,6 @@ class Simulation:
         )
         self.limits = limits or FlightLimits()
         self.until = until
-        self.landing_progress: Callable[[int, int], None] | None = None
         approach = self.procedure.approach_from(self.procedure.entry.name, include_mapt=True)
         self.wind = wind_from(sc.wind_speed_mps, sc.wind_from_deg, sc.wind_file)
         """The wind every aircraft flies and ATC predicts with (None: still air)."""
@@ -139,48 +142,16 @@ class Simulation:
                 least = on_grid[j - 1] + math.ceil(min_step[j] / sc.dt_s - 1e-9) * sc.dt_s
                 on_grid[j] = max(on_grid[j], least)
         self.flow = replace(flow, entry_times=on_grid)
-        self.references: list[ReferenceTrajectory | None] = [
+        self.references: tuple[ReferenceTrajectory, ...] = tuple(
             self.approach.shifted(t) for t in self.flow.entry_times
-        ]
+        )
+        """What ATC predicts each aircraft with before anyone aborts (each run copies it)."""
         self.t_limit = float(self.flow.entry_times[-1]) + 3.0 * self.approach.duration + 7200.0
         """Simulated time by which every aircraft must have landed, s."""
-        self.spawned = 0
-        self.now = 0.0
-        """Time at the end of the step being handled, s (the engine sets it)."""
 
     @property
     def n(self) -> int:
         return self.scenario.n_aircraft
-
-    def bind(self, fleet: Fleet, routes: RouteTable, base: int, arrays: EngineArrays) -> None:
-        """Fly this scenario's aircraft as aircraft base..base+n-1 of the engine's arrays."""
-        self.fleet, self.routes, self.base = fleet, routes, base
-        view = slice(base, base + self.n)
-        self.phase = arrays.phase[view]
-        self.next_wp = arrays.next_wp[view]
-        self.wp_end = arrays.wp_end[view]
-        self.final_start = arrays.final_start[view]
-        self.climb_end = arrays.climb_end[view]
-        self.climb_d0 = arrays.climb_d0[view]
-        self.entry = arrays.entry[view]
-        self.spawned_flags = arrays.spawned[view]
-        self.arrays = arrays
-        self.trail_rules = arrays.trail_rules
-        """Aircraft (engine index) whose place in the sequence their clearance defines."""
-        self.approach_route = routes.add(self.approach)
-        self.result = SimulationResult(
-            self.scenario,
-            self.procedure,
-            self.performance,
-            self.flow,
-            RecordBuffer(),
-            [],
-            self.references,
-            wind=self.wind,
-            aircraft_types=self.types,
-            models=dict(self.models),
-            pair_spacing=self.pair_spacing,
-        )
 
     def run(
         self,
@@ -190,189 +161,16 @@ class Simulation:
         """Fly until every aircraft has landed; ``progress(landed, total)`` after each landing.
 
         ``until`` replaces the simulation's own stopping rule (see the class) for this run
-        only: both arguments are the simulation's as it was once the run is over.
+        only. The simulation itself does not change: run it again and it flies the same.
         """
         from arsim.sim.batch import Batch
 
-        saved = self.until, self.landing_progress
+        batch = Batch([self])
+        flight = batch.runs[0]
+        flight.landing_progress = progress
         if until is not None:
-            self.until = until
-        self.landing_progress = progress
-        try:
-            return Batch([self]).run()[0]
-        finally:
-            self.until, self.landing_progress = saved
-
-    def finished(self) -> bool:
-        """Every aircraft has entered and landed, or ``until`` says the run is over."""
-        view = slice(self.base, self.base + self.n)
-        if self.spawned == self.n and not self.fleet.active[view].any():
-            return True
-        return self.until is not None and self.until(self.result)
-
-    # -- routes -------------------------------------------------------------------------
-
-    def _give_route(self, i: int, route: int) -> None:
-        """Aircraft i follows ``route`` from its start; watch that route's waypoints.
-
-        It counts as in trail on final from the procedure's in-trail fix, if the route
-        passes it (a clearance's own trail rule, ARS's, takes over in the records).
-        """
-        self.fleet.assign(self.base + i, route)
-        first, end = self.routes.waypoint_range(route)
-        self.next_wp[i], self.wp_end[i] = first, end
-        self.climb_end[i] = 0.0
-        self.final_start[i] = self._waypoint_distance(route, self.procedure.in_trail_from.name)
-
-    def _waypoint_distance(self, route: int, name: str) -> float:
-        """Along-route distance of the last waypoint ``name`` of ``route``, m (inf if none)."""
-        first, end = self.routes.waypoint_range(route)
-        names = self.routes.wp_name[first:end]
-        if name not in names:
-            return math.inf
-        return float(self.routes.wp_s[first + len(names) - 1 - names[::-1].index(name)])
-
-    def spawn(self, i: int, t: float) -> None:
-        """Aircraft i appears at the entry fix at time t (s)."""
-        sc = self.scenario
-        self.fleet.spawn(self.base + i, self.approach_route, self.masses[i], sc.delta_temp_k,
-                         self.models[self.types[i]], wind=self.wind)  # fmt: skip
-        self._give_route(i, self.approach_route)
-        self.next_wp[i] += 1  # the entry fix: it is where the aircraft appears
-        self.spawned += 1
-        self.result.events.append(Event(t, i, "waypoint", self.procedure.entry.name, 0.0))
-
-    # -- events -------------------------------------------------------------------------
-
-    def passed(self, i: int, name: str, t: float, fuel: float, last: bool) -> None:
-        """Aircraft i flew over waypoint ``name`` at t (s) with ``fuel`` (kg) burnt."""
-        sc, mapt, result = self.scenario, self.procedure.mapt.name, self.result
-        result.events.append(Event(t, i, "waypoint", name, fuel))
-        if (
-            name == mapt
-            and self.phase[i] == APPROACH
-            and i == sc.missed_index
-            and (sc.missed_approach != "none")
-        ):
-            result.missed_at = (t, fuel)
-            result.events.append(Event(t, i, "missed_approach", name, fuel))
-            self._missed_approach(i)
-        elif name == mapt and self.phase[i] != APPROACH and result.back_at is None:
-            result.back_at = (t, fuel)
-        elif (
-            self.phase[i] == REINJECTION
-            and result.clearance is not None
-            and name == result.clearance.join_fix
-        ):
-            result.reinjected_at = t
-        elif last:
-            result.landed[i] = t
-            result.events.append(Event(t, i, "landed", name, fuel))
-            self.fleet.retire(self.base + i)
-            self.references[i] = None
-            self.trail_rules.pop(self.base + i, None)
-            if self.landing_progress is not None:
-                self.landing_progress(len(result.landed), sc.n_aircraft)
-
-    def _missed_approach(self, i: int) -> None:
-        """ATC's clearance for aircraft i, flown from where it is at the end of this step."""
-        f, g = self.fleet, self.base + i
-        t = self.now
-        pose = (float(f.x[g]), float(f.y[g]), f.track(g))  # the path's heading: the track
-        ctx = MissedApproachContext(
-            self.procedure,
-            t,
-            i,
-            pose,
-            float(f.alt[g]),
-            float(f.gs[g]),
-            tuple(self.references),
-            self.scenario.spacing_s,
-            performance=self.models[self.types[i]],
-            mass_kg=float(f.mass[g]),
-            delta_temp_k=float(f.delta_temp_k[g]),
-            wind=self.wind,
-            pair_spacing=self.pair_spacing,
-        )
-        clearance = self.policy.clearance(ctx)
-        self.result.clearance = clearance
-        # The reference ATC predicted with is the one flown; a policy that gave none gets
-        # its waypoints flown, climbing by performance to its go-around altitude.
-        reference = clearance.reference
-        if reference is None:
-            reference = ReferenceTrajectory(
-                clearance.waypoints, pose, start_alt=float(f.alt[g]), start_speed=float(f.gs[g]),
-                t0=t, wind=self.wind,
-            )  # fmt: skip
-            if self.scenario.go_around == "performance" and clearance.go_around_to is not None:
-                reference = with_go_around(
-                    reference, self.models[self.types[i]], float(f.mass[g]),
-                    float(f.delta_temp_k[g]), clearance.go_around_to,
-                )  # fmt: skip
-        self.references[i] = reference
-        remaining = float(self.routes.s_end[f.last_piece[g]] - f.progress()[g])
-        route = self.routes.add(reference)
-        self._give_route(i, route)
-        if clearance.climb_out_to is not None:
-            self.climb_end[i] = self._waypoint_distance(route, clearance.climb_out_to)
-            self.climb_d0[i] = remaining
-        if clearance.trail is not None:
-            self.trail_rules[g] = clearance.trail
-        if clearance.delays:
-            self._give_way(clearance.delays)
-        self.phase[i] = REINJECTION if clearance.phase == "reinjection" else MISSED_APPROACH
-
-
-    def _give_way(self, delays: dict[int, float]) -> None:
-        """The aircraft in ``delays`` enter that much later (on the step grid), their delay
-        absorbed before the entry fix at the fuel flow of level flight there."""
-        dt, result, entry = self.scenario.dt_s, self.result, self.procedure.entry
-
-        def level_flow(j: int) -> float:
-            """Fuel flow of aircraft j in level flight at the entry fix, kg/s."""
-            perf = self.models[self.types[j]]
-            level = perf.thrust(entry.speed, 0.0, 0.0, entry.z, 0.0, self.masses[j], 0.0,
-                                self.scenario.delta_temp_k)  # fmt: skip
-            return float(perf.fuel_flow(entry.speed, entry.z, 0.0, level))
-
-        for j, delay in sorted(delays.items()):
-            if self.spawned_flags[j]:
-                raise SimulationError(
-                    f"aircraft {j} must give way but has already entered ({self.types[j]})"
-                )
-            shift = math.ceil(delay / dt - 1e-9) * dt
-            self.entry[j] += shift
-            ref = self.references[j]
-            self.references[j] = None if ref is None else ref.shifted(shift)
-            result.delays[j] = shift
-            result.delay_fuel_kg += shift * level_flow(j)
-        self.arrays.entries_changed = True
-
-
-@dataclass
-class EngineArrays:
-    """The engine's per-aircraft ATC state, one entry per aircraft of every scenario."""
-
-    n: int
-
-    def __post_init__(self) -> None:
-        self.phase = np.zeros(self.n, dtype=np.int8)
-        self.next_wp = np.zeros(self.n, dtype=np.intp)
-        """Index (in the route table's waypoints) of the next waypoint to watch."""
-        self.wp_end = np.zeros(self.n, dtype=np.intp)
-        """One past the last waypoint of the aircraft's route."""
-        self.final_start = np.full(self.n, math.inf)
-        """Along-route distance from which each aircraft is in trail on final, m."""
-        self.climb_end = np.zeros(self.n)
-        """Along-route distance where a missed approach's straight climb-out ends, m."""
-        self.climb_d0 = np.zeros(self.n)
-        """Distance to threshold where that climb-out began (runs on negative), m."""
-        self.trail_rules: dict[int, TrailRule] = {}
-        """Aircraft whose place in the sequence their clearance defines (ARS)."""
-        self.entry = np.zeros(self.n)
-        """Entry time of each aircraft, s (a scenario may postpone its aircraft's)."""
-        self.spawned = np.zeros(self.n, dtype=bool)
-        self.entries_changed = False
+            flight.until = until
+        return batch.run()[0]
 
 
 __all__ = [
@@ -382,6 +180,7 @@ __all__ = [
     "REINJECTION",
     "EngineArrays",
     "Event",
+    "ScenarioRun",
     "Simulation",
     "SimulationError",
     "SimulationResult",

@@ -10,8 +10,9 @@
 name: malaga-monte-carlo-1000
 procedure: lemg-rwy13     # a bundled procedure, or a procedure file
 aircraft: A320
-performance: bada3        # bada3 (pyBADA's demo data unless bada_dir) or openap
-bada_dir: null            # your BADA 3 directory (relative to this file)
+performance:              # the performance model and its options
+  model: bada3            # bada3 or openap (open data: no options)
+  bada_dir: null          # your BADA 3 directory, relative to this file (null: demo data)
 seed: 2026                # the same spec and seed give bit-identical results
 draws: 1000               # Monte Carlo draws per grid point
 chunk_size: 50            # cases per result file (a rerun skips finished chunks)

@@ -11,6 +11,7 @@ import pytest
 
 from arsim.errors import ArsimUserError
 from arsim.experiments.outcomes import fell_back
+from arsim.performance import Bada3Options
 from arsim.performance.openap_model import OpenapPerformance
 from arsim.sim import Scenario, Simulation, SimulationResult, summarize, trajectories
 from arsim.sim.fleet_mix import draw_types, load_type_model, parse_fleet
@@ -148,7 +149,7 @@ def test_a_one_type_fleet_flies_bit_for_bit_as_the_single_type_flow() -> None:
 def test_each_type_flies_its_own_model_and_each_is_checked() -> None:
     # BADA 3 where the data has the type (the demo data maps A333 to a dummy heavy),
     # OpenAP where it does not (the demo data has no A20N).
-    assert isinstance(load_type_model("bada3", "A20N", None), OpenapPerformance)
+    assert isinstance(load_type_model(Bada3Options(), "A20N"), OpenapPerformance)
     sim = Simulation(Scenario(fleet=(("A333", 0.5), ("A20N", 0.5)), seed=1))
     assert sim.models["A333"].coefficients.model == "J2H___"
     assert sim.models["A20N"].coefficients.source == "openap"

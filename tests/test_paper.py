@@ -9,6 +9,7 @@ import pytest
 
 from arsim.cli import main
 from arsim.experiments.paper import PaperStudy, run_study
+from arsim.performance import Bada3Options
 from arsim.sim import summarize
 
 
@@ -106,7 +107,8 @@ def test_a_copy_of_the_demo_bada_directory_gives_the_same_study(
     shutil.copytree(demo_dir, tmp_path / "bada")
     small = {"spacings": (150.0,), "max_aircraft_to_gap": 2}
     demo, _ = run_study(PaperStudy(**small))
-    user, example = run_study(PaperStudy(**small, bada_dir=tmp_path / "bada"))
+    copied = Bada3Options(bada_dir=tmp_path / "bada")
+    user, example = run_study(PaperStudy(**small, performance=copied))
     assert example.ars.performance.coefficients.source == "user"
     pd.testing.assert_frame_equal(demo, user)
 

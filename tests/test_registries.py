@@ -8,35 +8,52 @@ maneuver shape is proved the same way in ``tests/test_ars.py``.)
 from __future__ import annotations
 
 from collections.abc import Iterator
-from typing import Any
+from pathlib import Path
+from typing import Any, Literal
 
 import numpy as np
 import pytest
+from pydantic import Field
 
 from arsim.atc import policies
 from arsim.atc.missed_approach import ConventionalMissedApproach
-from arsim.performance import Bada3Performance, model
+from arsim.errors import ArsimUserError
+from arsim.performance import Bada3Performance, PerformanceOptions, model
 from arsim.sim import Scenario, Simulation, summarize
 
 
 class ConstantFuelFlow(Bada3Performance):
-    """BADA 3's dynamics, but a fuel flow of 0.5 kg/s whatever the state (a test model)."""
+    """BADA 3's dynamics, but a fuel flow of ``flow_kg_s`` whatever the state (a test model)."""
 
-    FLOW_KG_S = 0.5
+    flow_kg_s = 0.5
 
     def fuel_flow(self, tas: Any, alt: Any, alt_rate: Any, thrust: Any) -> Any:
-        return np.full(np.broadcast(tas, alt, alt_rate, thrust).shape, self.FLOW_KG_S)
+        return np.full(np.broadcast(tas, alt, alt_rate, thrust).shape, self.flow_kg_s)
+
+
+class ConstantOptions(PerformanceOptions):
+    """The test model's options: its fuel flow, validated like any model's."""
+
+    model: Literal["constant"] = "constant"
+    flow_kg_s: float = Field(0.5, gt=0.0)
+
+
+def load_constant(aircraft: str, options: ConstantOptions) -> ConstantFuelFlow:
+    perf = ConstantFuelFlow.load(aircraft)
+    perf.flow_kg_s = options.flow_kg_s
+    return perf
 
 
 @pytest.fixture
 def registered() -> Iterator[None]:
-    model.register_performance("constant", lambda aircraft, d: ConstantFuelFlow.load(aircraft, d))
+    model.register_performance("constant", load_constant, ConstantOptions)
     policies.register_policy(
         "chart-with-priority",  # the charted procedure, the flow giving way to it
         lambda go_around="performance", **_: ConventionalMissedApproach("priority", go_around),
     )
     yield
-    del model.LOADERS["constant"], policies.POLICIES["chart-with-priority"]
+    model.unregister_performance("constant")
+    del policies.POLICIES["chart-with-priority"]
 
 
 def test_a_new_performance_model_flies_by_its_name(registered: None) -> None:
@@ -45,6 +62,31 @@ def test_a_new_performance_model_flies_by_its_name(registered: None) -> None:
     assert s["all_landed"]
     # constant flow: the missed approach's fuel is that flow times its duration
     assert s["mapt_to_mapt_fuel_kg"] == pytest.approx(0.5 * s["mapt_to_mapt_s"], rel=1e-3)
+
+
+def test_a_new_model_s_options_come_from_a_sweep_spec(registered: None, tmp_path: Path) -> None:
+    """``performance: {model: constant, flow_kg_s: 0.8}`` flies; a bad option is one line."""
+    from arsim.sweep import load_spec
+    from arsim.sweep.cases import expand
+    from arsim.sweep.chunk import run_chunk
+
+    path = tmp_path / "spec.yaml"
+    path.write_text(
+        "performance: {model: constant, flow_kg_s: 0.8}\n"
+        "parameters: {spacing_s: 150, aircraft_to_gap: 2, missed_index: 0}\n"
+    )
+    spec, base = load_spec(path)
+    assert spec.performance == ConstantOptions(flow_kg_s=0.8)
+    row = run_chunk(spec, expand(spec, ConstantFuelFlow.load("A320").coefficients), base).iloc[0]
+    assert row.conventional_fuel_kg == pytest.approx(0.8 * row.conventional_time_s, rel=1e-3)
+    for bad, reason in (
+        ("{model: constant, flow_kg_s: -1}", "flow_kg_s: Input should be greater than 0"),
+        ("{model: constant, bada_dir: x}", "bada_dir: is not an option of the constant model"),
+        ("{model: nope}", "model: must be one of bada3, openap, constant"),
+    ):
+        path.write_text(f"performance: {bad}\n")
+        with pytest.raises(ArsimUserError, match=f"performance: {reason}"):
+            load_spec(path)
 
 
 def test_a_new_policy_flies_by_its_name(registered: None) -> None:
@@ -57,7 +99,7 @@ def test_a_new_policy_flies_by_its_name(registered: None) -> None:
 def test_names_not_registered_are_refused_naming_what_is() -> None:
     from arsim.errors import InputRangeError
 
-    with pytest.raises(InputRangeError, match="bada3 or openap"):
+    with pytest.raises(InputRangeError, match=r"one of bada3, openap, got .constant."):
         Scenario(performance="constant")
     with pytest.raises(InputRangeError, match="conventional, ars or none"):
         Scenario(missed_approach="chart-with-priority")
@@ -79,9 +121,9 @@ class SlowOnly(ConstantFuelFlow):
 def test_a_new_model_brings_its_own_envelope_and_is_held_to_it() -> None:
     from arsim.errors import ArsimUserError
 
-    model.register_performance("slow", lambda aircraft, d: SlowOnly.load(aircraft, d))
+    model.register_performance("slow", lambda aircraft, _: SlowOnly.load(aircraft))
     try:
         with pytest.raises(ArsimUserError, match="150 kt test model"):
             Simulation(Scenario(performance="slow"))
     finally:
-        del model.LOADERS["slow"]
+        model.unregister_performance("slow")

@@ -74,9 +74,9 @@ def fuel(
 
     from arsim.performance import (
         CONFIG_NAMES,
-        Bada3Performance,
         PerformanceModel,
         load_performance,
+        performance_options,
     )
     from arsim.performance.bada3_data import ISA_CEILING_FT
     from arsim.performance.envelope import state_violations
@@ -106,14 +106,10 @@ def fuel(
         f"got {alt_ft:g}",
     )
 
-    if performance == "bada3":
-        perf: PerformanceModel = Bada3Performance.load(
-            aircraft, bada_dir, strict_paper=strict_paper
-        )
-    elif strict_paper:
-        raise InputRangeError("is an option of the bada3 model", field="--strict-paper")
-    else:
-        perf = load_performance(performance, aircraft, bada_dir)
+    chosen = performance_options(
+        performance, bada_dir=bada_dir, strict_paper=True if strict_paper else None
+    )
+    perf: PerformanceModel = load_performance(chosen, aircraft)
     c = perf.coefficients
     mass = c.reference_mass if mass_kg is None else mass_kg
     _check(

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 from rich.console import Console
@@ -17,6 +17,9 @@ from rich.progress import (
     TimeRemainingColumn,
 )
 
+if TYPE_CHECKING:
+    from arsim.performance.options import PerformanceOptions
+
 Aircraft = Annotated[str, typer.Option(help="ICAO aircraft designator.")]
 Performance = Annotated[
     str, typer.Option(help="Performance model: bada3 or openap (open data, no licence).")
@@ -25,6 +28,29 @@ BadaDir = Annotated[
     Path | None,
     typer.Option(help="Directory of your BADA 3 files (default: pyBADA's demo data)."),
 ]
+
+
+
+def models_with(names: list[str], **given: object) -> list[PerformanceOptions]:
+    """Each model's options with the flags given (None: not given) that it has.
+
+    A flag none of the models has (``--bada-dir`` with only openap) is one error line.
+    """
+    from arsim.errors import ArsimUserError
+    from arsim.performance import performance_options
+    from arsim.performance.model import REGISTRY
+
+    for option, value in given.items():
+        if value is not None and not any(option in REGISTRY[n].options.model_fields for n in names):
+            raise ArsimUserError(
+                f"is not an option of {' or '.join(names)}", field="--" + option.replace("_", "-")
+            )
+    chosen = []
+    for n in names:
+        fields = REGISTRY[n].options.model_fields
+        chosen.append(performance_options(n, **{k: v for k, v in given.items() if k in fields}))
+    return chosen
+
 
 GoAround = Annotated[
     str,

@@ -93,11 +93,9 @@ def paper(
         err.print(f"note: --jobs {jobs} capped at {max_jobs()}, this machine's cores")
     jobs = min(jobs, max_jobs()) or max_jobs()
     check_output_dir(out, "--out", writes=PAPER_FILES, owner=is_paper_output, force=force)
-    models = _models(performance)
-    if bada_dir is not None and "bada3" not in models:
-        raise ArsimUserError("is for BADA 3 files; OpenAP needs none", field="--bada-dir")
+    models = options.models_with(_models(performance), bada_dir=bada_dir)
     for model in models:  # a bad model, aircraft or directory fails here, at once
-        load_performance(model, aircraft, bada_dir if model == "bada3" else None)
+        load_performance(model, aircraft)
     results = {}
     start = time.perf_counter()
     for model in models:
@@ -106,32 +104,30 @@ def paper(
             max_aircraft_to_gap=max_aircraft_to_gap,
             aircraft=aircraft,
             performance=model,
-            bada_dir=bada_dir if model == "bada3" else None,
             go_around=go_around,
         )
-        with progress_lines(f"arsim paper ({model})", "cases", err) as progress:
+        with progress_lines(f"arsim paper ({model.model})", "cases", err) as progress:
             progress(0, len(ts) * (max_aircraft_to_gap + 1))
             table, example = run_study(study, jobs=jobs, progress=progress)
-        results[model] = (study, table.assign(performance=model), example)
-    study, table, example = results[models[0]]
+        results[model.model] = (study, table.assign(performance=model.model), example)
+    study, table, example = results[models[0].model]
     flip = "linear" if go_around == "performance" else "performance"
     flipped = replace(study, go_around=flip)
-    shared = load_performance(flipped.performance, flipped.aircraft, flipped.bada_dir)
+    shared = flipped.model()
     other_example = Example(*Batch(
         [flipped.simulation(*EXAMPLE, m, performance=shared) for m in ("conventional", "ars")]
     ).run())  # fmt: skip
     continuing = run_continuing(
         ContinuingFlow(
-            spacings=ts, aircraft=aircraft, performance=models[0],
-            bada_dir=bada_dir if models[0] == "bada3" else None, go_around=go_around,
+            spacings=ts, aircraft=aircraft, performance=models[0], go_around=go_around,
         ),
         jobs=jobs,
     )  # fmt: skip
     wall = time.perf_counter() - start
-    others = {m: results[m][1] for m in models[1:]}
+    others = {m.model: results[m.model][1] for m in models[1:]}
 
     out.mkdir(parents=True, exist_ok=True)
-    everything = pd.concat([results[m][1] for m in models], ignore_index=True)
+    everything = pd.concat([results[m.model][1] for m in models], ignore_index=True)
     atomic_write(out / "savings.csv", lambda fh: everything.to_csv(fh, index=False))
     atomic_write(out / "continuing_flow.csv", lambda fh: continuing.to_csv(fh, index=False))
     written = [out / "savings.csv", out / "continuing_flow.csv"]
@@ -144,9 +140,9 @@ def paper(
         "ars_top": maneuver_figure(example.ars),
         "continuing_flow": figures.continuing_flow(continuing),
     }
-    for model, other in others.items():
-        figs[f"time_savings_{model}"] = figures.savings(other, "time_saving", "Time savings")
-        figs[f"fuel_savings_{model}"] = figures.savings(other, "fuel_saving", "Fuel savings")
+    for name, other in others.items():
+        figs[f"time_savings_{name}"] = figures.savings(other, "time_saving", "Time savings")
+        figs[f"fuel_savings_{name}"] = figures.savings(other, "fuel_saving", "Fuel savings")
     for name, fig in figs.items():
         written += save(fig, out / name)
     for name, run in (("conventional", example.conventional), ("ars", example.ars)):

@@ -87,6 +87,7 @@ def simulate(
 ) -> None:
     """Fly the arrival flow with one missed approach; write the 1 Hz records and a summary."""
     from arsim.outputs import check_output_dir, is_simulate_output
+    from arsim.performance import performance_options
     from arsim.rundir import RUN_FILES
     from arsim.sim import Scenario, Simulation, SimulationError, write_outputs
     from arsim.sim.fleet_mix import parse_fleet
@@ -102,8 +103,7 @@ def simulate(
         aircraft_to_gap=aircraft_to_gap,
         missed_approach=policy_name,
         aircraft=aircraft,
-        performance=performance,
-        bada_dir=bada_dir,
+        performance=performance_options(performance, bada_dir=bada_dir),
         dt_s=dt_s,
         mass_kg=mass_kg,
         constant_mass=not variable_mass,

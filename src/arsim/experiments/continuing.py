@@ -18,7 +18,7 @@ from typing import Any
 import pandas as pd
 
 from arsim.airspace import load_procedure
-from arsim.performance import load_performance
+from arsim.experiments.study import Study
 from arsim.sim import Batch, Scenario, Simulation, summarize
 
 RUNS = (("conventional", "gap"), ("conventional", "priority"), ("ars", "gap"))
@@ -33,14 +33,10 @@ COLUMNS = [
 
 
 @dataclass(frozen=True)
-class ContinuingFlow:
-    spacings: tuple[float, ...] = (60.0, 90.0, 120.0, 150.0, 180.0)
+class ContinuingFlow(Study):
+    """A flow that goes on, a 2 Ts gap every ``gap_every`` aircraft: each policy's cost."""
+
     gap_every: int = 6
-    aircraft: str = "A320"
-    performance: str = "bada3"
-    bada_dir: Any = None
-    procedure: str = "lemg-rwy13"
-    go_around: str = "performance"
     horizon_s: float = 3600.0
     """The flow goes on this long after the missed approach (the conventional's return
     and its holding fit in it), s."""
@@ -52,7 +48,7 @@ class ContinuingFlow:
     def scenario(self, spacing_s: float, missed_approach: str, resequence: str) -> Scenario:
         return Scenario(
             procedure=self.procedure, spacing_s=spacing_s, missed_approach=missed_approach,  # type: ignore[arg-type]
-            aircraft=self.aircraft, performance=self.performance, bada_dir=self.bada_dir,
+            aircraft=self.aircraft, performance=self.performance,
             flow_aircraft=self.flow_aircraft(spacing_s), gap_every=self.gap_every,
             resequence=resequence, go_around=self.go_around,  # type: ignore[arg-type]
         )  # fmt: skip
@@ -60,7 +56,7 @@ class ContinuingFlow:
 
 def _summaries(study: ContinuingFlow, keys: list[tuple[float, str, str]]) -> list[dict[str, Any]]:
     """The summaries of the runs ``keys`` (Ts, policy, resequence), flown as one batch."""
-    performance = load_performance(study.performance, study.aircraft, study.bada_dir)
+    performance = study.model()
     procedure = load_procedure(study.procedure)
     sims = [
         Simulation(study.scenario(ts, ma, rs), performance=performance, procedure=procedure,

@@ -11,7 +11,6 @@ from __future__ import annotations
 from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field, replace
-from pathlib import Path
 from typing import Any
 
 import pandas as pd
@@ -25,7 +24,8 @@ from arsim.experiments.outcomes import (
     fell_back,
     savings_row,
 )
-from arsim.performance import PerformanceModel, load_performance
+from arsim.experiments.study import Study
+from arsim.performance import PerformanceModel
 from arsim.sim import Batch, Scenario, Simulation, SimulationResult
 
 EXAMPLE = (90.0, 4)
@@ -35,19 +35,12 @@ COLUMNS = ["spacing_s", "aircraft_to_gap", *SAVINGS_COLUMNS]
 
 
 @dataclass(frozen=True)
-class PaperStudy:
-    """The grid of the paper's evaluation and the model it runs with."""
+class PaperStudy(Study):
+    """The grid of the paper's evaluation (Ts by k) and the model it runs with."""
 
-    spacings: tuple[float, ...] = (60.0, 90.0, 120.0, 150.0, 180.0)
     max_aircraft_to_gap: int = 8
-    aircraft: str = "A320"
-    performance: str = "bada3"
-    bada_dir: Path | None = None
-    procedure: str = "lemg-rwy13"
     dt_s: float = 1.0
     t1_s: float = 240.0
-    go_around: str = "performance"
-    """``performance`` (the go-around climbs at maximum climb thrust) or ``linear``."""
     ars: ArsSettings = field(default_factory=ArsSettings)
 
     def cases(self) -> list[tuple[float, int]]:
@@ -58,7 +51,7 @@ class PaperStudy:
         return Scenario(
             procedure=self.procedure, spacing_s=spacing_s, aircraft_to_gap=k,
             missed_approach=missed_approach, aircraft=self.aircraft,  # type: ignore[arg-type]
-            performance=self.performance, bada_dir=self.bada_dir, dt_s=self.dt_s, t1_s=self.t1_s,
+            performance=self.performance, dt_s=self.dt_s, t1_s=self.t1_s,
             go_around=self.go_around,  # type: ignore[arg-type]
         )  # fmt: skip
 
@@ -135,7 +128,7 @@ def _fly(
     what the separation monitor reads (its outcome counts conflicts), a conventional
     one nothing (its outcome is its passages over the MAPt).
     """
-    performance = load_performance(study.performance, study.aircraft, study.bada_dir)
+    performance = study.model()
     procedure = load_procedure(study.procedure)
 
     def record(run: Run) -> str:

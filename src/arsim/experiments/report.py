@@ -211,7 +211,7 @@ def report(
             [
                 "## Performance models side by side",
                 "",
-                *side_by_side({study.performance: table, **others}),
+                *side_by_side({study.performance.model: table, **others}),
                 "",
                 "The savings figures of the other models: "
                 + ", ".join(f"`fuel_savings_{m}.png`" for m in others)

@@ -32,7 +32,13 @@ import numpy.typing as npt
 
 from arsim import atmosphere
 from arsim.arrays import FloatArray
-from arsim.performance.bada3_data import Bada3Coefficients, load_coefficients
+from arsim.errors import BadaDataError
+from arsim.performance.bada3_data import (
+    Bada3Coefficients,
+    _resolve_model,
+    demo_directory,
+    load_coefficients,
+)
 from arsim.performance.energy import required_thrust
 from arsim.units import FT, G0, KT, MIN
 
@@ -77,6 +83,23 @@ class Bada3Performance:
     ) -> Bada3Performance:
         """Model of ``aircraft`` from pyBADA's BADA 3 demo data, or from the user's ``bada_dir``."""
         return cls(load_coefficients(aircraft, bada_dir), strict_paper=strict_paper)
+
+    @staticmethod
+    def has_aircraft(aircraft: str, bada_dir: str | Path | None = None) -> bool:
+        """Whether the BADA 3 data (``bada_dir`` or the demo data) has a model for the type.
+
+        Only "this type is not in the data" is False; a damaged directory is still an error.
+        """
+        directory = demo_directory() if bada_dir is None else Path(bada_dir).expanduser()
+        if not directory.is_dir():
+            raise BadaDataError(f"{directory} is not a directory", field="bada_dir")
+        try:
+            _resolve_model(directory, aircraft, "demo" if bada_dir is None else "user")
+        except BadaDataError as exc:
+            if exc.field == "aircraft":
+                return False
+            raise
+        return True
 
     def __repr__(self) -> str:
         c = self.coefficients

@@ -1,22 +1,25 @@
 """What the simulator asks of a performance model: the interface BADA 3 and OpenAP share.
 
 SI in and out, arrays broadcast. The flyable aircraft and the engine use only these
-names, so a model is chosen by name (:func:`load_performance`) and nothing above the
-performance layer knows which one runs.
+names, so a model is chosen by name and options (:func:`load_performance`,
+:mod:`arsim.performance.options`) and nothing above the performance layer knows which
+one runs. A new model is one file and one :func:`register_performance` line.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import functools
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Literal, Protocol
+from typing import Annotated, Any, Literal, Protocol, Union
 
 import numpy.typing as npt
+from pydantic import Field, TypeAdapter, ValidationError, create_model
 
 from arsim.arrays import FloatArray
 from arsim.errors import InputRangeError
-
-PerformanceName = Literal["bada3", "openap"]
+from arsim.performance.options import Bada3Options, OpenapOptions, PerformanceOptions
 
 
 class AircraftData(Protocol):
@@ -83,43 +86,140 @@ class PerformanceModel(Protocol):
     ) -> FloatArray: ...  # fmt: skip
 
 
-Loader = Callable[[str, "str | Path | None"], "PerformanceModel"]
-"""``loader(aircraft, data_dir)``: the model of ``aircraft``, from ``data_dir`` if given."""
+Loader = Callable[[str, Any], "PerformanceModel"]
+"""``loader(aircraft, options)``: the model of ``aircraft`` with its validated options."""
 
 
-def _bada3(aircraft: str, bada_dir: str | Path | None) -> PerformanceModel:
+@dataclass(frozen=True)
+class ModelEntry:
+    """A registered model: how to load it, its options class, and whether it has a type."""
+
+    loader: Loader
+    options: type[PerformanceOptions]
+    has_aircraft: Callable[[str, Any], bool] | None = None
+    """``has_aircraft(aircraft, options)``: False when its data lacks the type (a mixed
+    fleet then flies that type with OpenAP); None: the model describes every type it loads."""
+
+
+def _bada3(aircraft: str, options: Bada3Options) -> PerformanceModel:
     from arsim.performance.bada3 import Bada3Performance
 
-    return Bada3Performance.load(aircraft, bada_dir)
+    return Bada3Performance.load(aircraft, options.bada_dir, strict_paper=options.strict_paper)
 
 
-def _openap(aircraft: str, bada_dir: str | Path | None) -> PerformanceModel:
-    if bada_dir is not None:
-        raise InputRangeError("is for BADA 3 files; OpenAP needs none", field="bada_dir")
+def _bada3_has(aircraft: str, options: Bada3Options) -> bool:
+    from arsim.performance.bada3 import Bada3Performance
+
+    return Bada3Performance.has_aircraft(aircraft, options.bada_dir)
+
+
+def _openap(aircraft: str, options: OpenapOptions) -> PerformanceModel:
     from arsim.performance.openap_model import OpenapPerformance
 
     return OpenapPerformance.load(aircraft)
 
 
-LOADERS: dict[str, Loader] = {"bada3": _bada3, "openap": _openap}
+REGISTRY: dict[str, ModelEntry] = {
+    "bada3": ModelEntry(_bada3, Bada3Options, _bada3_has),
+    "openap": ModelEntry(_openap, OpenapOptions),
+}
 """Every performance model by the name scenarios, sweep specs and the CLI use."""
 
-MODELS = tuple(LOADERS)
-"""The names of the bundled models (``LOADERS`` may hold more once some are registered)."""
+MODELS = tuple(REGISTRY)
+"""The names of the bundled models (``REGISTRY`` may hold more once some are registered)."""
 
 
-def register_performance(name: str, loader: Loader) -> None:
-    """Make ``name`` a performance model every scenario, sweep and command can name."""
-    LOADERS[name] = loader
+def register_performance(
+    name: str,
+    loader: Loader,
+    options: type[PerformanceOptions] | None = None,
+    *,
+    has_aircraft: Callable[[str, Any], bool] | None = None,
+) -> None:
+    """Make ``name`` a performance model every scenario, sweep and command can name.
+
+    ``options``: its options class, a :class:`PerformanceOptions` whose ``model`` is
+    ``Literal[name]``; None: a model with no options besides its name.
+    """
+    if options is None:
+        tag: Any = Literal[name]  # the name as the union's tag
+        options = create_model(f"{name.title()}Options", __base__=PerformanceOptions,
+                               model=(tag, name))  # fmt: skip
+    REGISTRY[name] = ModelEntry(loader, options, has_aircraft)
+
+
+def unregister_performance(name: str) -> None:
+    """Forget a model registered with :func:`register_performance`."""
+    del REGISTRY[name]
+
+
+@functools.cache
+def _union(classes: tuple[type[PerformanceOptions], ...]) -> TypeAdapter[Any]:
+    """The registered options classes as one union told apart by ``model``."""
+    union: Any = Annotated[Union[classes], Field(discriminator="model")]  # noqa: UP007
+    return TypeAdapter(union)
+
+
+def performance_options(value: Any = "bada3", **given: Any) -> PerformanceOptions:
+    """A model's validated options from its name, a mapping with ``model``, or options.
+
+    ``given``: options set on top (the CLI's ``--bada-dir``); those None are not set. A
+    mistake is one :class:`InputRangeError` naming the option (``performance.bada_dir``).
+    """
+    if isinstance(value, PerformanceOptions):
+        data: dict[str, Any] = value.model_dump(exclude_unset=True) | {"model": value.model}
+    elif isinstance(value, str):
+        data = {"model": value}
+    elif isinstance(value, Mapping):
+        data = dict(value)
+    else:
+        raise InputRangeError(
+            f"must be a model name or a mapping with model: ..., got {value!r}",
+            field="performance",
+        )
+    name = data.get("model")
+    if name not in REGISTRY:
+        raise InputRangeError(
+            f"must be one of {', '.join(REGISTRY)}, got {name!r}",
+            field="performance" if isinstance(value, str) else "performance.model",
+        )
+    entry = REGISTRY[name]
+    for key, setting in given.items():
+        if setting is None:
+            continue
+        if key not in entry.options.model_fields:
+            raise InputRangeError(f"is not an option of the {name} model", field=key)
+        data[key] = setting
+    try:
+        options: PerformanceOptions = _union(tuple(e.options for e in REGISTRY.values())
+                                             ).validate_python(data)  # fmt: skip
+        return options
+    except ValidationError as exc:
+        first = exc.errors(include_url=False)[0]
+        loc = [str(p) for p in first["loc"][1:]]  # the first part is the model's tag
+        option = ".".join(loc) or "model"
+        known = ", ".join(f for f in entry.options.model_fields if f != "model") or "none"
+        reason = (
+            f"is not an option of the {name} model (its options: {known})"
+            if first["type"] == "extra_forbidden"
+            else first["msg"]
+        )
+        field = option if option in given else f"performance.{option}"
+        raise InputRangeError(reason, field=field) from None
+
+
+def has_aircraft(options: PerformanceOptions, aircraft: str) -> bool:
+    """Whether the model of ``options`` has data for ``aircraft`` (see :class:`ModelEntry`)."""
+    check = REGISTRY[options.model].has_aircraft
+    return True if check is None else check(aircraft, options)
 
 
 def load_performance(
-    name: str = "bada3", aircraft: str = "A320", bada_dir: str | Path | None = None
+    performance: Any = "bada3", aircraft: str = "A320", bada_dir: str | Path | None = None
 ) -> PerformanceModel:
-    """The performance model ``name`` (a key of ``LOADERS``) of ``aircraft``."""
-    loader = LOADERS.get(name)
-    if loader is None:
-        raise InputRangeError(
-            f"must be one of {', '.join(LOADERS)}, got {name!r}", field="performance"
-        )
-    return loader(aircraft, bada_dir)
+    """The model of ``aircraft`` with ``performance``'s options (:func:`performance_options`).
+
+    ``bada_dir`` is short for ``{model: bada3, bada_dir: ...}`` (refused for other models).
+    """
+    options = performance_options(performance, bada_dir=bada_dir)
+    return REGISTRY[options.model].loader(aircraft, options)

@@ -79,14 +79,12 @@ class Simulation:
         self.procedure = procedure or load_procedure(sc.procedure)
         self.types = sc.aircraft_types
         if sc.fleet is None:
-            self.performance = performance or load_performance(
-                sc.performance, sc.aircraft, sc.bada_dir
-            )
+            self.performance = performance or load_performance(sc.performance, sc.aircraft)
             self.models = {sc.aircraft: self.performance}
         else:
             given = models or {}
             self.models = {
-                t: given.get(t) or load_type_model(sc.performance, t, sc.bada_dir)
+                t: given.get(t) or load_type_model(sc.performance_options, t)
                 for t in dict.fromkeys(self.types)
             }
             self.performance = self.models[self.types[sc.missed_index]]

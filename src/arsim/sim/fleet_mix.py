@@ -7,24 +7,24 @@ independently with those probabilities from the scenario's seed, on a stream of 
 flow. The aborting aircraft's type is drawn like the others unless the scenario chooses
 it (``missed_type``).
 
-Each type flies its own performance model: with ``bada3`` (the default), BADA 3 where
-the user's ``bada_dir`` (or pyBADA's demo data, whose synonym file maps most airliners
-to a dummy model) has the type, OpenAP otherwise; any other model name, that model.
+Each type flies its own performance model: the scenario's where its data has the type,
+OpenAP otherwise (BADA 3: the user's ``bada_dir`` or pyBADA's demo data, whose synonym
+file maps most airliners to a dummy model; OpenAP and most models: every type they load).
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from arsim.errors import ArsimUserError, BadaDataError, InputRangeError
+from arsim.errors import ArsimUserError, InputRangeError
 
 if TYPE_CHECKING:
     from arsim.performance import PerformanceModel
+    from arsim.performance.options import PerformanceOptions
 
 FleetMix = tuple[tuple[str, float], ...]
 
@@ -109,34 +109,14 @@ def draw_types(
     return tuple(types)
 
 
-def has_bada3(aircraft: str, bada_dir: str | Path | None) -> bool:
-    """Whether the BADA 3 data (``bada_dir`` or the demo data) has a model for the type.
+def load_type_model(performance: PerformanceOptions, aircraft: str) -> PerformanceModel:
+    """The model a type of a mix flies: ``performance``'s if its data has the type (BADA 3
+    has only some), else OpenAP."""
+    from arsim.performance.model import has_aircraft, load_performance
 
-    Only "this type is not in the data" is False; a damaged directory is still an error.
-    """
-    from arsim.performance.bada3_data import _resolve_model, demo_directory
-
-    directory = demo_directory() if bada_dir is None else Path(bada_dir).expanduser()
-    if not directory.is_dir():
-        raise BadaDataError(f"{directory} is not a directory", field="bada_dir")
-    try:
-        _resolve_model(directory, aircraft, "demo" if bada_dir is None else "user")
-    except BadaDataError as exc:
-        if exc.field == "aircraft":
-            return False
-        raise
-    return True
-
-
-def load_type_model(
-    performance: str, aircraft: str, bada_dir: str | Path | None
-) -> PerformanceModel:
-    """The model a type of a mix flies: BADA 3 if its data has the type, else OpenAP."""
-    from arsim.performance import load_performance
-
-    if performance != "bada3" or has_bada3(aircraft, bada_dir):
+    if has_aircraft(performance, aircraft):
         try:
-            return load_performance(performance, aircraft, bada_dir)
+            return load_performance(performance, aircraft)
         except ArsimUserError as exc:
             if exc.field != "aircraft":
                 raise
@@ -147,15 +127,16 @@ def load_type_model(
         return OpenapPerformance.load(aircraft)
     except InputRangeError as exc:
         raise InputRangeError(
-            f"neither the BADA 3 data nor OpenAP has {aircraft} ({exc.reason})", field="fleet"
+            f"neither the {performance.model} data nor OpenAP has {aircraft} ({exc.reason})",
+            field="fleet",
         ) from None
 
 
 def type_models(
-    performance: str, types: Sequence[str], bada_dir: str | Path | None
+    performance: PerformanceOptions, types: Sequence[str]
 ) -> dict[str, PerformanceModel]:
     """One model per distinct type of ``types``, in the order they first appear."""
-    return {t: load_type_model(performance, t, bada_dir) for t in dict.fromkeys(types)}
+    return {t: load_type_model(performance, t) for t in dict.fromkeys(types)}
 
 
 def fleet_counts(types: Sequence[str]) -> str:

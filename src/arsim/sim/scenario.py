@@ -16,6 +16,7 @@ from arsim.bounds import (
     check_range,
 )
 from arsim.errors import InputRangeError
+from arsim.performance.options import PerformanceOptions
 from arsim.sim.fleet_mix import FleetMix, draw_types, parse_fleet
 from arsim.wind import check_wind
 
@@ -53,9 +54,10 @@ class Scenario:
     aircraft_to_gap: int = 4
     missed_approach: MissedApproachName = "conventional"
     aircraft: str = "A320"
-    performance: str = "bada3"
-    """Performance model: ``bada3`` (default) or ``openap``."""
-    bada_dir: Path | None = None
+    performance: PerformanceOptions | str = "bada3"
+    """Performance model and its options: a name (``bada3``, the default, or ``openap``)
+    or options (``Bada3Options(bada_dir=...)``, ``{"model": "bada3", "bada_dir": ...}``);
+    always options once built (:func:`arsim.performance.model.performance_options`)."""
     dt_s: float = 1.0
     missed_index: int = 2
     after_gap: int = 3
@@ -130,12 +132,9 @@ class Scenario:
             raise InputRangeError(
                 f"must be performance or linear, got {self.go_around!r}", field="go_around"
             )
-        from arsim.performance.model import LOADERS
+        from arsim.performance.model import performance_options
 
-        if self.performance not in LOADERS:
-            raise InputRangeError(
-                f"must be {' or '.join(LOADERS)}, got {self.performance!r}", field="performance"
-            )
+        object.__setattr__(self, "performance", performance_options(self.performance))
         if self.missed_index < 0 or self.after_gap < 1:
             raise InputRangeError("needs missed_index >= 0 and after_gap >= 1", field="scenario")
         if self.flow_aircraft is not None and not (
@@ -198,6 +197,12 @@ class Scenario:
                     field="missed_type",
                 )
             object.__setattr__(self, "missed_type", name)
+
+    @property
+    def performance_options(self) -> PerformanceOptions:
+        """``performance`` as the options it always is once the scenario is built."""
+        assert isinstance(self.performance, PerformanceOptions)
+        return self.performance
 
     @property
     def aircraft_types(self) -> tuple[str, ...]:

@@ -18,7 +18,7 @@ import numpy as np
 import pandas as pd
 
 from arsim.errors import InputRangeError
-from arsim.performance import AircraftData
+from arsim.performance import AircraftData, PerformanceOptions
 from arsim.sim import Scenario
 from arsim.sweep.spec import (
     LATE_PARAMETERS,
@@ -122,9 +122,14 @@ def chunks(spec: SweepSpec, cases: pd.DataFrame) -> list[Chunk]:
 
 
 def scenario(
-    spec: SweepSpec, case: pd.Series | dict[str, Any], missed_approach: str, procedure: str
+    spec: SweepSpec,
+    case: pd.Series | dict[str, Any],
+    missed_approach: str,
+    procedure: str,
+    performance: PerformanceOptions | None = None,
 ) -> Scenario:
-    """The scenario of one case flown with ``missed_approach`` (conventional or ars)."""
+    """The scenario of one case flown with ``missed_approach`` (conventional or ars);
+    ``procedure`` and ``performance``: the spec's, its paths resolved (default: as given)."""
     mass = case["mass_kg"]
     return Scenario(
         procedure=procedure,
@@ -132,7 +137,7 @@ def scenario(
         aircraft_to_gap=int(case["aircraft_to_gap"]),
         missed_approach=missed_approach,  # type: ignore[arg-type]
         aircraft=spec.aircraft,
-        performance=spec.performance,
+        performance=spec.performance if performance is None else performance,
         dt_s=spec.dt_s,
         missed_index=int(case["missed_index"]),
         after_gap=spec.after_gap,

@@ -23,7 +23,7 @@ from arsim.experiments.outcomes import (
     fell_back,
     savings_row,
 )
-from arsim.performance import PerformanceModel, load_performance
+from arsim.performance import PerformanceModel, PerformanceOptions, load_performance
 from arsim.sim import Batch, Simulation, SimulationResult
 from arsim.sim.fleet_mix import type_models
 from arsim.sweep.cases import CASE_COLUMNS, scenario
@@ -37,13 +37,12 @@ TEXT_COLUMNS = (
 """Columns of text or None."""
 
 
-def resolve(spec: SweepSpec, base_dir: Path) -> tuple[str, Path | None]:
-    """The spec's procedure and BADA directory, relative paths taken from ``base_dir``."""
+def resolve(spec: SweepSpec, base_dir: Path) -> tuple[str, PerformanceOptions]:
+    """The spec's procedure and performance options, relative paths taken from ``base_dir``."""
     procedure = spec.procedure
     if "/" in procedure or procedure.endswith((".yaml", ".yml")):
         procedure = str(base_dir / procedure)
-    bada = None if spec.bada_dir is None else base_dir / spec.bada_dir
-    return procedure, bada
+    return procedure, spec.performance.relative_to(base_dir)
 
 
 def simulations(
@@ -62,13 +61,13 @@ def simulations(
     trajectories: the conventional run keeps no records, the ARS run what the separation
     monitor reads (``records="all"`` keeps them all, for a case flown again to be seen).
     """
-    procedure_name, bada_dir = resolve(spec, base_dir)
-    performance = load_performance(spec.performance, spec.aircraft, bada_dir)
-    models = fleet_models(spec, bada_dir)  # a mixed flow: one model per type, shared
+    procedure_name, options = resolve(spec, base_dir)
+    performance = load_performance(options, spec.aircraft)
+    models = fleet_models(spec, options)  # a mixed flow: one model per type, shared
     procedure = load_procedure(procedure_name)
     return [
         Simulation(
-            scenario(spec, case, name, procedure_name),
+            scenario(spec, case, name, procedure_name, options),
             procedure=procedure,
             performance=performance,
             until=fell_back if name == "ars" and stop_on_fallback else None,
@@ -80,12 +79,13 @@ def simulations(
     ]
 
 
-def fleet_models(spec: SweepSpec, bada_dir: Path | None) -> dict[str, PerformanceModel]:
-    """The model of every type the spec's fleet can draw (none without a fleet)."""
+def fleet_models(spec: SweepSpec, options: PerformanceOptions) -> dict[str, PerformanceModel]:
+    """The model of every type the spec's fleet can draw (none without a fleet);
+    ``options``: the spec's, resolved (:func:`resolve`)."""
     if spec.fleet is None:
         return {}
     types = [*spec.fleet, *([spec.missed_type.strip().upper()] if spec.missed_type else [])]
-    return type_models(spec.performance, types, bada_dir)
+    return type_models(options, types)
 
 
 def run_chunk(spec: SweepSpec, cases: pd.DataFrame, base_dir: Path) -> pd.DataFrame:

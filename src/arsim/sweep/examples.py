@@ -16,8 +16,9 @@ MALAGA_MONTE_CARLO = """\
 name: malaga-monte-carlo
 procedure: lemg-rwy13     # a bundled procedure, or a procedure file
 aircraft: A320
-performance: bada3        # bada3 (pyBADA's demo data unless bada_dir) or openap
-bada_dir: null            # your BADA 3 directory (relative to this file)
+performance:              # the performance model and its options
+  model: bada3            # bada3 or openap (open data: no options)
+  bada_dir: null          # your BADA 3 directory, relative to this file (null: demo data)
 seed: 2026                # the same spec and seed give bit-identical results
 draws: 40                 # Monte Carlo draws per grid point
 chunk_size: 10            # cases per result file (a rerun skips finished chunks)
@@ -45,8 +46,9 @@ WIND_AND_FLEET = """\
 # (J2H___); a type the data lacks flies OpenAP. `arsim simulate --fleet ...` says which.
 name: wind-and-fleet
 procedure: lemg-rwy13
-performance: bada3        # BADA 3 where the data has the type, OpenAP otherwise
-bada_dir: null            # your BADA 3 directory (relative to this file)
+performance:              # BADA 3 where the data has the type, OpenAP otherwise
+  model: bada3
+  bada_dir: null          # your BADA 3 directory, relative to this file (null: demo data)
 fleet: {A320: 0.5, B738: 0.2, A333: 0.2, E190: 0.1}   # shares of the flow's types
 missed_type: null         # the aborting aircraft's type (null: drawn like the others)
 wake: recat-eu            # wake categories and minima: recat-eu or icao

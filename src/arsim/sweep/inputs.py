@@ -1,9 +1,10 @@
 """The files a sweep's cases are flown from, and their digests.
 
 A result directory records the SHA-256 of every file its spec points to: the procedure
-(a file, or the bundled procedure's text) and, for BADA 3, the files pyBADA reads for
-the aircraft (synonym file, GPF, the model's OPF/APF or XML), from the spec's
-``bada_dir`` or pyBADA's demo data. A rerun whose files differ from the recorded ones
+(a file, or the bundled procedure's text) and the performance model's data files
+(:meth:`~arsim.performance.options.PerformanceOptions.input_files`: for BADA 3 the files
+pyBADA reads for the aircraft, synonym file, GPF, the model's OPF/APF or XML, from the
+spec's ``bada_dir`` or pyBADA's demo data). A rerun whose files differ from the recorded ones
 is refused rather than mixed in: the spec's text alone does not say what was flown.
 Files are named as the spec names them (``proc.yaml``, ``my-bada/J2M___.OPF``), so a
 sweep whose spec and files move together still resumes.
@@ -21,10 +22,6 @@ from arsim.errors import ArsimUserError
 from arsim.performance import AircraftData
 from arsim.sweep.chunk import resolve
 from arsim.sweep.spec import SweepSpec
-
-DEMO = "pyBADA demo data"
-"""How the digests name pyBADA's demo directory (where it is installed is no matter)."""
-_BADA_COMMON = ("SYNONYM.NEW", "SYNONYM.xml", "BADA.GPF", "GPF.xml")
 
 
 @dataclass(frozen=True)
@@ -56,14 +53,7 @@ def inputs(spec: SweepSpec, base_dir: Path, aircraft: AircraftData) -> Inputs:
         files[spec.procedure] = Path(procedure)
     else:
         texts[f"{spec.procedure} (bundled)"] = bundled_text(spec.procedure)
-    directory = getattr(aircraft, "directory", None)
-    model = getattr(aircraft, "model", None)
-    if spec.performance == "bada3" and isinstance(directory, Path) and model:
-        label = DEMO if spec.bada_dir is None else spec.bada_dir.rstrip("/")
-        names = [*_BADA_COMMON, f"{model}.OPF", f"{model}.APF", f"{model}/{model}.xml"]
-        for name in names:
-            if (directory / name).is_file():
-                files[f"{label}/{name}"] = directory / name
+    files.update(spec.performance.input_files(aircraft))  # the model's data files, if any
     return Inputs(files, texts)
 
 

@@ -62,11 +62,11 @@ def plan(spec: SweepSpec, base_dir: Path, source: str | None = None) -> tuple[li
     The aircraft, its data and the procedure must load, and every case must make a
     scenario (its mass within the aircraft's envelope); a mistake names the spec's field.
     """
-    procedure, bada_dir = resolve(spec, base_dir)
+    procedure, options = resolve(spec, base_dir)
     try:
-        performance = load_performance(spec.performance, spec.aircraft, bada_dir)
+        performance = load_performance(options, spec.aircraft)
         cases = expand(spec, performance.coefficients)
-        models = fleet_models(spec, bada_dir) or {spec.aircraft: performance}
+        models = fleet_models(spec, options) or {spec.aircraft: performance}
         for model in models.values():  # every type of a fleet, each at its mass
             _check_envelope(model, load_procedure(procedure), cases)
         files = merged(inputs(spec, base_dir, m.coefficients) for m in models.values())

@@ -25,6 +25,7 @@ from pydantic import (
     BeforeValidator,
     ConfigDict,
     Field,
+    SerializeAsAny,
     ValidationError,
     ValidationInfo,
     field_validator,
@@ -33,6 +34,7 @@ from pydantic import (
 
 from arsim import bounds, specfile
 from arsim.errors import ArsimUserError
+from arsim.performance.options import Bada3Options, PerformanceOptions
 from arsim.wind import MAX_WIND_KT
 
 
@@ -272,6 +274,21 @@ def _fleet(value: Any) -> Any:
 
 
 FleetField = Annotated[dict[str, float] | None, BeforeValidator(_fleet)]
+
+
+def _performance(value: Any) -> Any:
+    """A model name or its options (``{model: bada3, bada_dir: ...}``), validated by the
+    registered models' union (:func:`arsim.performance.model.performance_options`)."""
+    from arsim.performance.model import performance_options
+
+    try:
+        return performance_options(value)
+    except ArsimUserError as exc:
+        option = (exc.field or "performance").removeprefix("performance").lstrip(".")
+        raise ValueError(f"{option}: {exc.reason}" if option else exc.reason) from None
+
+
+PerformanceField = Annotated[SerializeAsAny[PerformanceOptions], BeforeValidator(_performance)]
 FLEET_DEFAULTS: dict[str, Any] = {"fleet": None, "missed_type": None, "wake": "recat-eu"}
 """The mixed-fleet fields and their defaults (left out of a spec's fingerprint when at
 them, so a sweep made before they existed still resumes)."""
@@ -284,9 +301,11 @@ class SweepSpec(_Model):
     procedure: str = "lemg-rwy13"
     """Bundled procedure name, or a procedure file (relative to the spec's directory)."""
     aircraft: str = "A320"
-    performance: str = "bada3"
-    bada_dir: str | None = None
-    """Directory of BADA 3 files (relative to the spec's directory); default: demo data."""
+    performance: PerformanceField = Field(default_factory=Bada3Options)
+    """The model and its options: ``bada3`` or ``{model: bada3, bada_dir: my-bada}`` (a
+    directory relative to the spec's; default: pyBADA's demo data), ``openap``, or a
+    registered model's name and options. A spec may also give ``bada_dir`` beside
+    ``performance: bada3``, as specs did before options."""
     seed: int = Field(0, ge=0)
     draws: int = Field(1, ge=1, le=1_000_000)
     """Monte Carlo draws per grid point."""
@@ -304,6 +323,25 @@ class SweepSpec(_Model):
     """With a fleet, the aborting aircraft's type (None: drawn like the others')."""
     wake: str = "recat-eu"
     """Wake separation on final: recat-eu, icao or none."""
+
+    @model_validator(mode="before")
+    @classmethod
+    def _bada_dir_beside(cls, data: Any) -> Any:
+        """``bada_dir: X`` beside ``performance: bada3`` is that model's option."""
+        if not isinstance(data, dict) or "bada_dir" not in data:
+            return data
+        data = dict(data)
+        folder = data.pop("bada_dir")
+        if folder is None:
+            return data
+        performance = data.get("performance", "bada3")
+        if isinstance(performance, str):
+            data["performance"] = {"model": performance, "bada_dir": folder}
+        elif isinstance(performance, dict) and "bada_dir" not in performance:
+            data["performance"] = {**performance, "bada_dir": folder}
+        else:
+            raise ValueError("bada_dir is given twice: beside performance and in it")
+        return data
 
     @model_validator(mode="after")
     def _fleet_fields(self) -> SweepSpec:
@@ -338,6 +376,9 @@ class SweepSpec(_Model):
     def fingerprint(self) -> str:
         """The spec as canonical JSON: two specs with the same fingerprint fly the same cases."""
         data = self.model_dump(mode="json")
+        data["performance"], data["bada_dir"] = _as_before_options(self.performance)
+        if data["bada_dir"] is None and not isinstance(data["performance"], str):
+            del data["bada_dir"]  # a model with options: nothing to be compatible with
         for name in LATE_PARAMETERS:  # still air: the fingerprint of a spec from before wind
             if data["parameters"].get(name) == 0.0:
                 del data["parameters"][name]
@@ -345,6 +386,17 @@ class SweepSpec(_Model):
             if data[name] == default:
                 del data[name]
         return json.dumps(data, sort_keys=True)
+
+
+def _as_before_options(options: PerformanceOptions) -> tuple[Any, str | None]:
+    """(performance, bada_dir) as a spec's fingerprint held them before model options, so
+    a sweep begun then still resumes: the name, and BADA 3's directory beside it."""
+    dumped = options.model_dump(mode="json", exclude_defaults=True)
+    folder = dumped.pop("bada_dir", None)
+    dumped.pop("model", None)
+    if options.model in ("bada3", "openap") and not dumped:
+        return options.model, folder
+    return {"model": options.model, **options.model_dump(mode="json")}, None
 
 
 def validate_spec(data: dict[str, Any], source: str) -> SweepSpec:

@@ -182,12 +182,12 @@ def _pct(fraction: float) -> str:
 
 
 def _models(text: str) -> list[str]:
-    from arsim.performance.model import MODELS
+    from arsim.performance.model import REGISTRY
 
     models = [m.strip() for m in text.split(",") if m.strip()]
-    if not models or any(m not in MODELS for m in models) or len(set(models)) < len(models):
+    if not models or any(m not in REGISTRY for m in models) or len(set(models)) < len(models):
         raise ArsimUserError(
-            f"must be {', '.join(MODELS)} or several of them comma separated, got {text!r}",
+            f"must be {', '.join(REGISTRY)} or several of them comma separated, got {text!r}",
             field="--performance",
         )
     return models

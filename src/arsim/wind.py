@@ -19,6 +19,7 @@ strictly increasing; aviation units at this edge, SI inside. A mistake is one
 from __future__ import annotations
 
 import csv
+import functools
 import io
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -267,12 +268,27 @@ def check_wind(speed_mps: float, from_deg: float, file: Path | None) -> None:
         raise ArsimUserError("give a wind file or a uniform wind, not both", field="wind_file")
 
 
+def _load_once(path: Path) -> Wind:
+    """:func:`load_wind_file`, read once while the file is unchanged (a sweep's thousands
+    of scenarios share one file)."""
+    try:
+        st = path.stat()
+    except OSError:
+        return load_wind_file(path)  # its one-line error
+    return _load_cached(str(path.resolve()), st.st_mtime_ns, st.st_size)
+
+
+@functools.lru_cache(maxsize=16)
+def _load_cached(path: str, mtime_ns: int, size: int) -> Wind:
+    return load_wind_file(Path(path))
+
+
 def wind_from(speed_mps: float, from_deg: float, file: Path | None) -> Wind | None:
     """A scenario's wind: the file's table, else the uniform wind; None when calm."""
     if file is not None:
         if speed_mps != 0.0:
             raise ArsimUserError("give a wind file or a uniform wind, not both", field="wind_file")
-        table = load_wind_file(file)
+        table = _load_once(Path(file))
         return None if table.is_calm else table
     if speed_mps == 0.0:
         check_range(from_deg, 0.0, 360.0, "wind_from_deg", "deg")

@@ -12,6 +12,7 @@ from __future__ import annotations
 import itertools
 import math
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -127,9 +128,11 @@ def scenario(
     missed_approach: str,
     procedure: str,
     performance: PerformanceOptions | None = None,
+    wind_file: Path | None = None,
 ) -> Scenario:
     """The scenario of one case flown with ``missed_approach`` (conventional or ars);
-    ``procedure`` and ``performance``: the spec's, its paths resolved (default: as given)."""
+    ``procedure``, ``performance`` and ``wind_file``: the spec's, their paths resolved
+    (default: the spec's options as given, and no wind file)."""
     mass = case["mass_kg"]
     return Scenario(
         procedure=procedure,
@@ -148,6 +151,7 @@ def scenario(
         seed=int(case["flow_seed"]),
         wind_speed_mps=float(case["wind_speed_kt"]) * KT,
         wind_from_deg=float(case["wind_from_deg"]),
+        wind_file=wind_file,
         fleet=None if spec.fleet is None else tuple(spec.fleet.items()),
         missed_type=spec.missed_type,
         wake=spec.wake,

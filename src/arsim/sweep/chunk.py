@@ -65,9 +65,10 @@ def simulations(
     performance = load_performance(options, spec.aircraft)
     models = fleet_models(spec, options)  # a mixed flow: one model per type, shared
     procedure = load_procedure(procedure_name)
+    wind_file = wind_path(spec, base_dir)
     return [
         Simulation(
-            scenario(spec, case, name, procedure_name, options),
+            scenario(spec, case, name, procedure_name, options, wind_file),
             procedure=procedure,
             performance=performance,
             until=fell_back if name == "ars" and stop_on_fallback else None,
@@ -77,6 +78,11 @@ def simulations(
         for _, case in cases.iterrows()
         for name in ("conventional", "ars")
     ]
+
+
+def wind_path(spec: SweepSpec, base_dir: Path) -> Path | None:
+    """The spec's wind file, relative to ``base_dir`` (None: the parameters' uniform wind)."""
+    return None if spec.wind_file is None else base_dir / Path(spec.wind_file).expanduser()
 
 
 def fleet_models(spec: SweepSpec, options: PerformanceOptions) -> dict[str, PerformanceModel]:

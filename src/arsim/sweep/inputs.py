@@ -20,7 +20,7 @@ from pathlib import Path
 from arsim.airspace import bundled_text
 from arsim.errors import ArsimUserError
 from arsim.performance import AircraftData
-from arsim.sweep.chunk import resolve
+from arsim.sweep.chunk import resolve, wind_path
 from arsim.sweep.spec import SweepSpec
 
 
@@ -54,6 +54,8 @@ def inputs(spec: SweepSpec, base_dir: Path, aircraft: AircraftData) -> Inputs:
     else:
         texts[f"{spec.procedure} (bundled)"] = bundled_text(spec.procedure)
     files.update(spec.performance.input_files(aircraft))  # the model's data files, if any
+    if (wind := wind_path(spec, base_dir)) is not None:
+        files[spec.wind_file or ""] = wind
     return Inputs(files, texts)
 
 

@@ -29,9 +29,10 @@ from arsim.errors import ArsimUserError
 from arsim.performance import load_performance
 from arsim.sweep import dataset
 from arsim.sweep.cases import Chunk, chunks, expand
-from arsim.sweep.chunk import fleet_models, resolve, run_chunks
+from arsim.sweep.chunk import fleet_models, resolve, run_chunks, wind_path
 from arsim.sweep.inputs import Inputs, changed, inputs, merged
 from arsim.sweep.spec import SweepSpec
+from arsim.wind import WindFileError, load_wind_file
 
 SERIAL = "serial"
 LOCAL = "local"
@@ -69,10 +70,14 @@ def plan(spec: SweepSpec, base_dir: Path, source: str | None = None) -> tuple[li
         models = fleet_models(spec, options) or {spec.aircraft: performance}
         for model in models.values():  # every type of a fleet, each at its mass
             _check_envelope(model, load_procedure(procedure), cases)
+        if (wind := wind_path(spec, base_dir)) is not None:
+            load_wind_file(wind)
         files = merged(inputs(spec, base_dir, m.coefficients) for m in models.values())
     except ArsimUserError as exc:
-        if isinstance(exc, ProcedureFileError) and exc.field is not None:
-            raise  # a mistake inside the procedure file: its own file and field
+        if isinstance(exc, WindFileError) or (
+            isinstance(exc, ProcedureFileError) and exc.field is not None
+        ):
+            raise  # a mistake in the wind file, or inside the procedure's: its file, field
         field = exc.field or ("procedure" if isinstance(exc, ProcedureFileError) else None)
         raise ArsimUserError(exc.reason, source=source, field=field) from None
     return chunks(spec, cases), files

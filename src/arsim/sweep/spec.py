@@ -289,9 +289,11 @@ def _performance(value: Any) -> Any:
 
 
 PerformanceField = Annotated[SerializeAsAny[PerformanceOptions], BeforeValidator(_performance)]
-FLEET_DEFAULTS: dict[str, Any] = {"fleet": None, "missed_type": None, "wake": "recat-eu"}
-"""The mixed-fleet fields and their defaults (left out of a spec's fingerprint when at
-them, so a sweep made before they existed still resumes)."""
+FLEET_DEFAULTS: dict[str, Any] = {
+    "fleet": None, "missed_type": None, "wake": "recat-eu", "wind_file": None,
+}  # fmt: skip
+"""The fields added after the first specs (mixed fleet, wind file) and their defaults,
+left out of a spec's fingerprint when at them, so a sweep made before still resumes."""
 
 
 class SweepSpec(_Model):
@@ -323,6 +325,15 @@ class SweepSpec(_Model):
     """With a fleet, the aborting aircraft's type (None: drawn like the others')."""
     wake: str = "recat-eu"
     """Wake separation on final: recat-eu, icao or none."""
+    wind_file: str | None = None
+    """A table of wind by altitude every case flies (YAML or CSV, :mod:`arsim.wind`;
+    relative to the spec's directory), instead of the parameters' uniform wind."""
+
+    @model_validator(mode="after")
+    def _one_wind(self) -> SweepSpec:
+        if self.wind_file is not None and self.parameters.wind_speed_kt != 0.0:
+            raise ValueError("wind_file: give a wind file or parameters.wind_speed_kt, not both")
+        return self
 
     @model_validator(mode="before")
     @classmethod

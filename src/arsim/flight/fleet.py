@@ -25,31 +25,33 @@ operations:
   each model is called once per step on its aircraft) from the flown TAS sqrt(V^2 + h_dot^2), V_dot,
   gamma = atan(h_dot/V), h, h_dot and bank; mass decreases with the fuel burnt unless
   ``constant_mass`` (the paper keeps it constant).
+
+Two implementations of ``step``, which agree to rounding (``tests/test_kernel.py``): a
+compiled kernel (:mod:`arsim.flight.kernel`, numba; one loop over the aircraft, a few
+microseconds a step), taken when every model of the fleet is one it knows (BADA 3,
+OpenAP), and the numpy path below (some hundred array operations a step), taken for any
+other model, when ``Fleet(kernel=False)`` or when the environment variable
+``ARSIM_KERNEL=numpy`` is set (``kernel=True`` ignores the variable).
 """
 
 from __future__ import annotations
 
 import math
+import os
+import warnings
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
 import numpy.typing as npt
 
-from arsim import atmosphere
 from arsim.arrays import BoolArray, FloatArray, IntArray
-from arsim.flight.guidance import (
-    GuidanceGains,
-    Projection,
-    bank_for_heading_rate,
-    curvature_ahead,
-    heading_rate_command,
-    project,
-)
+from arsim.flight import numpy_step
+from arsim.flight.guidance import GuidanceGains
+from arsim.flight.layout import FLOAT_ROWS, INT_ROWS
 from arsim.flight.routes import RouteTable
 from arsim.performance import PerformanceModel
-from arsim.performance.climb import max_climb_rate
-from arsim.units import FPM, G0
+from arsim.units import FPM
 from arsim.wind import Wind
 
 
@@ -82,35 +84,64 @@ class Fleet:
     default_delta_temp_k: float = 0.0
     """ISA temperature offset of aircraft spawned without one of their own, K."""
 
+    kernel: bool | None = None
+    """Step with the compiled kernel when the models allow: None (default) unless
+    ``ARSIM_KERNEL=numpy``, True whatever the variable says, False never (numpy path)."""
+
     def __post_init__(self) -> None:
-        z = np.zeros(self.n)
+        # Float and integer state as rows of two arrays (arsim.flight.layout), each named
+        # attribute a view of its row: the kernel takes the whole state in two arguments.
+        self.state: FloatArray = np.zeros((len(FLOAT_ROWS), self.n))
+        self.istate: IntArray = np.zeros((len(INT_ROWS), self.n), dtype=np.intp)
+        for rows, names in ((self.state, FLOAT_ROWS), (self.istate, INT_ROWS)):
+            for j, name in enumerate(names):
+                setattr(self, name, rows[j])
         self.active: BoolArray = np.zeros(self.n, dtype=bool)
-        self.x, self.y, self.alt, self.heading = z.copy(), z.copy(), z.copy(), z.copy()
-        self.gs, self.bank, self.mass, self.fuel = z.copy(), z.copy(), z.copy(), z.copy()
-        self.delta_temp_k = np.full(self.n, float(self.default_delta_temp_k))
+        self.x: FloatArray
+        self.y: FloatArray
+        self.alt: FloatArray
+        self.heading: FloatArray
+        self.gs: FloatArray
+        self.bank: FloatArray
+        self.mass: FloatArray
+        self.fuel: FloatArray
+        self.delta_temp_k: FloatArray
         """ISA temperature offset of each aircraft's atmosphere, K (scenarios of a batch differ)."""
-        self.piece: IntArray = np.zeros(self.n, dtype=np.intp)
-        self.last_piece: IntArray = np.zeros(self.n, dtype=np.intp)
-        self.route: IntArray = np.zeros(self.n, dtype=np.intp)
-        self.ds = z.copy()
+        self.delta_temp_k[:] = self.default_delta_temp_k
+        self.piece: IntArray
+        self.last_piece: IntArray
+        self.route: IntArray
+        self.ds: FloatArray
         """Distance flown along the current piece, m."""
         # Quantities of the last step, for the records.
-        self.cross, self.alt_rate, self.gs_rate = z.copy(), z.copy(), z.copy()
-        self.thrust, self.fuel_flow = z.copy(), z.copy()
+        self.cross: FloatArray
+        self.alt_rate: FloatArray
+        self.gs_rate: FloatArray
+        self.thrust: FloatArray
+        self.fuel_flow: FloatArray
         self.config = np.zeros(self.n, dtype=np.int8)
-        self.ground_speed = z.copy()
+        self.ground_speed: FloatArray
         """Horizontal speed over the ground at the end of the last step, m/s (gs in still air)."""
         # Wind: -1 still air, -2 a uniform wind (its components below), g >= 0 table g.
-        self.wind_group: IntArray = np.full(self.n, -1, dtype=np.intp)
-        self.wind_e0, self.wind_n0 = z.copy(), z.copy()
+        self.wind_group: IntArray
+        self.wind_group[:] = -1
+        self.wind_e0: FloatArray
+        self.wind_n0: FloatArray
         self._wind_tables: list[Wind] = []
+        self.wind_table: FloatArray = np.zeros((3, 0))
+        """Rows altitude (m), east and north wind (m/s) of every table, end to end."""
+        self.wind_rows: IntArray = np.zeros(1, dtype=np.intp)
+        """Table g is columns wind_rows[g]..wind_rows[g + 1] of ``wind_table``."""
         self._windy = False
         self.models: list[PerformanceModel] = [self.performance]
         """Every performance model flown in the fleet (a mixed flow has several)."""
-        self.model: IntArray = np.zeros(self.n, dtype=np.intp)
+        self.model: IntArray
         """Index in ``models`` of each aircraft's model."""
-        self._capture_z: FloatArray = np.empty(0)
-        """Capture altitude of each route piece seen so far, m (:meth:`_capture_altitudes`)."""
+        if self.kernel is None:
+            self.kernel = os.environ.get("ARSIM_KERNEL", "").strip().lower() != "numpy"
+        self._coef: FloatArray | None = None
+        self._coef_models = 0
+        self.kernel_params: FloatArray = np.empty(0)
 
     # -- routes -------------------------------------------------------------------------
 
@@ -162,6 +193,11 @@ class Fleet:
         else:
             if wind not in self._wind_tables:
                 self._wind_tables.append(wind)
+                t = self._wind_tables
+                self.wind_table = np.array([np.concatenate([w.altitudes_m for w in t]),
+                                            np.concatenate([w.east_mps for w in t]),
+                                            np.concatenate([w.north_mps for w in t])])  # fmt: skip
+                self.wind_rows = np.cumsum([0] + [len(w.altitudes_m) for w in t], dtype=np.intp)
             self.wind_group[i] = self._wind_tables.index(wind)
         idx = np.array([i])
         e, n = self._wind_at(idx, self.alt[idx])
@@ -219,31 +255,29 @@ class Fleet:
             out[sel] = value(self.models[int(k)], sel)
         return out
 
-    def _capture_altitudes(self) -> FloatArray:
-        """Per route piece, the altitude at which its climb or descent levels off, m.
+    def uses_kernel(self) -> bool:
+        """The next step runs the compiled kernel: it is wanted and knows every model."""
+        if len(self.models) != self._coef_models:  # a model was added: look again
+            self._coef_models, self._coef = len(self.models), None
+            if self.kernel:
+                try:
+                    from arsim.performance.kernel_models import coefficient_row
+                except ImportError as exc:  # numba missing or broken: numpy still flies
+                    warnings.warn(f"no compiled step kernel ({exc}); numpy path", stacklevel=2)
+                    self.kernel = False
+                    return False
+                rows = [coefficient_row(m) for m in self.models]
+                if all(row is not None for row in rows):
+                    self._coef = np.array(rows)
+                    from arsim.flight.kernel import params
 
-        The end of the run of pieces of the same climb sign it belongs to (routes are
-        appended whole, so only new routes' pieces are computed): the next level piece's
-        altitude, the top or bottom before a reversal, or the route's end; a level
-        piece's own altitude.
-        """
-        r = self.routes
-        done, n = len(self._capture_z), len(r.s0)
-        if done < n:
-            m = n - done
-            first = np.zeros(m, dtype=bool)  # the first piece of a route
-            starts = np.asarray(r.route_start, dtype=np.intp) - done
-            first[starts[(starts >= 0) & (starts < m)]] = True
-            sign = np.sign(r.slope[done:n])
-            ends = np.append(np.flatnonzero(first[1:] | (sign[1:] != sign[:-1])) + 1, m)
-            end = ends[np.searchsorted(ends, np.arange(m), side="right")]  # run end, excl.
-            last = done + end - 1
-            z = r.z0[last] + r.slope[last] * (r.s_end[last] - r.s0[last])
-            follows = end < m  # the run ends at a piece of the same route: its exact z0
-            follows[follows] = ~first[end[follows]]
-            z[follows] = r.z0[done + end[follows]]
-            self._capture_z = np.concatenate([self._capture_z, z])
-        return self._capture_z
+                    self.kernel_params = params(self)
+        return self._coef is not None
+
+    def coefficients(self) -> FloatArray:
+        """The kernel's coefficients of each model, a row each (:meth:`uses_kernel`)."""
+        assert self._coef is not None
+        return self._coef
 
     def progress(self) -> FloatArray:
         """Along-route distance of every aircraft from the start of its route, m."""
@@ -256,146 +290,11 @@ class Fleet:
 
     # -- dynamics -----------------------------------------------------------------------
 
-    def _locate(self, idx: IntArray, dt: float) -> Projection:
-        """Project aircraft idx on their pieces, moving on to the next piece when past one.
-
-        Only the aircraft that moved on are projected again (a few per step).
-        """
-        r = self.routes
-        proj = project(r, self.piece[idx], self.x[idx], self.y[idx],
-                       self.ds[idx] + self.gs[idx] * dt)  # fmt: skip
-        sub = np.arange(idx.size)
-        while True:
-            k = self.piece[idx[sub]]
-            past = (proj.ds[sub] >= r.s_end[k] - r.s0[k]) & (k < self.last_piece[idx[sub]])
-            if not past.any():
-                return proj
-            sub = sub[past]
-            moved = idx[sub]
-            self.ds[moved] -= r.s_end[self.piece[moved]] - r.s0[self.piece[moved]]
-            self.piece[moved] += 1
-            again = project(r, self.piece[moved], self.x[moved], self.y[moved],
-                            self.ds[moved] + self.gs[moved] * dt)  # fmt: skip
-            proj.ds[sub], proj.cross[sub], proj.heading[sub] = again.ds, again.cross, again.heading
-
     def step(self, dt: float) -> None:
-        """Advance every active aircraft by dt seconds."""
-        idx = np.flatnonzero(self.active)
-        if idx.size == 0:
-            return
-        r, lim, gains = self.routes, self.limits, self.gains
-        proj = self._locate(idx, dt)
-        k = self.piece[idx]
-        self.ds[idx] = proj.ds
-        v = self.gs[idx]
-        heading = self.heading[idx]
-        windy = self._windy
-        if windy:  # ground velocity: V (sin psi, cos psi) + wind
-            # Aircraft in still air (another scenario of the batch) keep its exact arithmetic.
-            calm = self.wind_group[idx] == -1
-            w_e, w_n = self._wind_at(idx, self.alt[idx])
-            gx, gy = v * np.sin(heading) + w_e, v * np.cos(heading) + w_n
-            g_speed = np.where(calm, v, np.hypot(gx, gy))
-            track = np.where(calm, heading, np.arctan2(gx, gy))
+        """Advance every active aircraft by dt seconds (the kernel or the numpy path)."""
+        if self.uses_kernel():
+            from arsim.flight import kernel
+
+            kernel.step(self, float(dt))
         else:
-            g_speed, track = v, heading
-
-        # Lateral: the mean curvature of the next few seconds of path.
-        kappa = curvature_ahead(
-            r, k, self.last_piece[idx], proj.ds, g_speed * gains.anticipation_s
-        )
-        psi_dot = heading_rate_command(gains, g_speed, track, proj, kappa)
-        if windy:  # the track rate asked of the path, as a heading rate through the air
-            wca = np.maximum(np.cos(track - heading), 0.5)
-            psi_dot = np.where(calm, psi_dot, psi_dot * g_speed / (v * wca))
-        bank_cmd = _clip(bank_for_heading_rate(v, psi_dot), -lim.max_bank, lim.max_bank)
-        bank = self.bank[idx]
-        bank = bank + _clip(bank_cmd - bank, -lim.roll_rate * dt, lim.roll_rate * dt)
-
-        # Speed along the reference profile v(s)^2 = v0^2 + 2 a ds.
-        ds_piece = np.maximum(proj.ds, 0.0)
-        a_ref = r.air_accel[k]
-        v_ref = np.sqrt(np.maximum(r.air_v0[k] ** 2 + 2.0 * a_ref * ds_piece, 1.0))
-        gs_rate = _clip(
-            a_ref * g_speed / v_ref + (v_ref - v) / gains.speed_time_s,
-            -lim.max_accel,
-            lim.max_accel,
-        )
-
-        # Vertical: gradient times speed plus the altitude error, within the envelope.
-        slope = r.slope[k]
-        z_ref = r.z0[k] + slope * ds_piece
-        error = z_ref - self.alt[idx]
-        vs = slope * g_speed + error / gains.altitude_time_s
-        mass = self.mass[idx]
-        alt = self.alt[idx]
-        perf = self.performance
-        delta_temp_k = self.delta_temp_k[idx]
-        rho = atmosphere.density(alt, delta_temp_k)
-        single = len(self.models) == 1  # one model: one call each, as fast as ever
-        if single:
-            climb = max_climb_rate(perf, v, gs_rate, alt, mass, bank, delta_temp_k, density=rho)
-        else:
-            climb = self._by_model(idx, lambda p, s: max_climb_rate(
-                p, v[s], gs_rate[s], alt[s], mass[s], bank[s], delta_temp_k[s], density=rho[s]
-            ))  # fmt: skip
-        vs_max = _clip(climb, 0.0, lim.max_vs)
-        vs = _clip(vs, lim.min_vs, vs_max)
-        hold = (slope == 0.0) & (np.abs(error) < gains.altitude_capture_m)
-        vs = np.where(hold, 0.0, vs)
-        # Level-off: a step that would reach or pass z_c ends at it (at it: stays there).
-        z_c = self._capture_altitudes()[k]
-        reach = (z_c - alt) / dt
-        capture = (vs - reach) * np.sign(reach) >= 0.0
-        vs = np.where(capture, reach, vs)
-
-        # Performance on the flown state (Algorithms 1-2).
-        tas = np.hypot(v, vs)
-        gamma = np.arctan2(vs, v)
-        if single:
-            thrust = perf.thrust(
-                tas, gs_rate, gamma, alt, vs, mass, bank, delta_temp_k, density=rho
-            )
-            flow = perf.fuel_flow(tas, alt, vs, thrust)
-        else:
-            thrust = self._by_model(idx, lambda p, s: p.thrust(
-                tas[s], gs_rate[s], gamma[s], alt[s], vs[s], mass[s], bank[s], delta_temp_k[s],
-                density=rho[s]))  # fmt: skip
-            flow = self._by_model(idx, lambda p, s: p.fuel_flow(tas[s], alt[s], vs[s], thrust[s]))
-
-        # Integrate: heading first, position on the mean heading of the step.
-        new_heading = heading + G0 * np.tan(bank) / v * dt
-        mean_heading = 0.5 * (heading + new_heading)
-        mean_v = v + 0.5 * gs_rate * dt
-        if windy:
-            self.x[idx] += (mean_v * np.sin(mean_heading) + w_e) * dt
-            self.y[idx] += (mean_v * np.cos(mean_heading) + w_n) * dt
-        else:
-            self.x[idx] += mean_v * np.sin(mean_heading) * dt
-            self.y[idx] += mean_v * np.cos(mean_heading) * dt
-        self.alt[idx] = np.where(hold, z_ref, np.where(capture, z_c, alt + vs * dt))
-        self.heading[idx] = np.mod(new_heading, 2.0 * math.pi)
-        self.gs[idx] = v + gs_rate * dt
-        if windy:
-            v1, h1 = self.gs[idx], new_heading
-            self.ground_speed[idx] = np.where(
-                calm, v1, np.hypot(v1 * np.sin(h1) + w_e, v1 * np.cos(h1) + w_n)
-            )
-        else:
-            self.ground_speed[idx] = self.gs[idx]
-        self.bank[idx] = bank
-        self.fuel[idx] += flow * dt
-        if not self.constant_mass:
-            self.mass[idx] = mass - flow * dt
-
-        self.cross[idx], self.alt_rate[idx], self.gs_rate[idx] = proj.cross, vs, gs_rate
-        self.thrust[idx], self.fuel_flow[idx] = thrust, flow
-        if single:
-            self.config[idx] = perf.configuration(vs)
-        else:
-            self.config[idx] = self._by_model(idx, lambda p, s: p.configuration(vs[s]))
-
-
-def _clip(value: FloatArray, lo: float | FloatArray, hi: float | FloatArray) -> FloatArray:
-    """np.clip without its dispatch overhead (it dominates on arrays of ten aircraft)."""
-    return np.minimum(np.maximum(value, lo), hi)
+            numpy_step.step(self, dt)

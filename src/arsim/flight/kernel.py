@@ -1,0 +1,250 @@
+"""The fleet's step compiled: one loop over the aircraft does what Fleet.step's numpy path does.
+
+:func:`step` advances every active aircraft of a :class:`~arsim.flight.Fleet` by dt with
+the laws of :mod:`arsim.flight.fleet` (locating on the route pieces, curvature ahead,
+heading-rate command, bank and roll rate, speed along the reference profile, vertical
+rate within the climb envelope, level-off capture, wind) and the performance models of
+:mod:`arsim.performance.kernel_models`, written per aircraft in the numpy path's
+operation order. The numpy path pays numpy's per-call overhead some hundred times a
+step (about 160 us for ten aircraft); this loop costs a few microseconds.
+
+Compiled with numba on first use and cached on disk (``cache=True``, in ``__pycache__``
+beside this file or numba's user cache). numba keys a cached function on its own file
+only; the kernel therefore closes over a fingerprint of the other files it compiles in
+(:data:`_SOURCES`), so editing the models recompiles it instead of loading a stale one.
+This module imports numba: :mod:`arsim.flight.fleet` imports it only when a fleet steps.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from numba import njit
+
+from arsim.arrays import BoolArray, FloatArray, IntArray
+from arsim.flight import layout as ly
+from arsim.performance import kernel_models as km
+from arsim.units import G0
+
+if TYPE_CHECKING:
+    from arsim.flight.fleet import Fleet
+
+Int8Array = np.ndarray[Any, np.dtype[np.int8]]
+TWO_PI = 2.0 * math.pi
+PIECES_AHEAD = 4  # guidance.curvature_ahead's default
+
+_ROOT = Path(__file__).resolve().parents[1]
+_SOURCES = ("flight/layout.py", "performance/kernel_models.py", "atmosphere.py", "units.py")
+_FINGERPRINT = int(hashlib.sha256(b"".join((_ROOT / s).read_bytes() for s in _SOURCES))
+                   .hexdigest()[:15], 16)  # fmt: skip
+
+
+def params(fleet: Fleet) -> FloatArray:
+    """The fleet's limits and gains in the kernel's order (:data:`arsim.flight.layout.PARAMS`)."""
+    lim, gains = fleet.limits, fleet.gains
+    return np.array([float(getattr(lim if hasattr(lim, p) else gains, p)) for p in ly.PARAMS])
+
+
+def step(fleet: Fleet, dt: float) -> None:
+    """Advance every active aircraft of ``fleet`` by dt seconds (Fleet.step's kernel path)."""
+    kernel = _kernel()
+    kernel(fleet.state, fleet.istate, fleet.active, fleet.config, fleet.routes.table,
+           fleet.wind_table, fleet.wind_rows, fleet.coefficients(), fleet.kernel_params, dt,
+           fleet.constant_mass)  # fmt: skip
+
+
+def _kernel() -> Any:
+    """The compiled kernel (compiled, or loaded from numba's cache, at the first call)."""
+    global _compiled
+    if _compiled is None:
+        _compiled = _build(_FINGERPRINT)
+    return _compiled
+
+
+_compiled: Any = None
+
+
+def _build(fingerprint: int) -> Any:
+    """The step kernel, closing over ``fingerprint`` (part of numba's cache key)."""
+
+    @njit(cache=True)
+    def kernel(F: FloatArray, Z: IntArray, active: BoolArray, config: Int8Array, R: FloatArray,
+               W: FloatArray, wind_rows: IntArray, C: FloatArray, P: FloatArray, dt: float,
+               constant_mass: bool) -> None:  # fmt: skip
+        """Fleet.step for every active aircraft i: state F, Z (layout rows), routes R, wind
+        W, models C, limits and gains P."""
+        if fingerprint < 0:  # never: makes the fingerprint a cell of the closure
+            return
+        for i in range(F.shape[1]):
+            if active[i]:
+                _aircraft(i, F, Z, config, R, W, wind_rows, C[Z[ly.MODEL, i]], P, dt,
+                          constant_mass)  # fmt: skip
+
+    return kernel
+
+
+@njit
+def _project(
+    R: FloatArray, k: int, x: float, y: float, ds_hint: float
+) -> tuple[float, float, float]:
+    """(ds, cross, path heading) of (x, y) on piece k: guidance.project for one aircraft."""
+    x0, y0, h0, kap = R[ly.R_X0, k], R[ly.R_Y0, k], R[ly.R_HEADING0, k], R[ly.R_CURVATURE, k]
+    dx, dy = x - x0, y - y0
+    sin_h, cos_h = math.sin(h0), math.cos(h0)
+    if kap == 0.0:
+        return dx * sin_h + dy * cos_h, dx * cos_h - dy * sin_h, h0
+    radius = 1.0 / abs(kap)
+    ax, ay = -cos_h / kap, sin_h / kap  # a = p0 - c, b = p - c
+    bx, by = dx + ax, dy + ay
+    swept = -math.atan2(ax * by - ay * bx, ax * bx + ay * by) / kap
+    circle = TWO_PI * radius
+    swept = swept + circle * np.rint((ds_hint - swept) / circle)
+    return swept, np.sign(kap) * (radius - math.hypot(bx, by)), h0 + kap * swept
+
+
+@njit
+def _curvature_ahead(R: FloatArray, k: int, last: int, ds: float, window: float) -> float:
+    """Mean curvature (1/m) over [ds, ds + window] from piece k on: guidance.curvature_ahead."""
+    start = R[ly.R_S0, k] + ds
+    end = start + km.nmax(window, 1.0)
+    if end <= R[ly.R_S_END, k]:
+        return R[ly.R_CURVATURE, k]
+    turned = 0.0
+    for step in range(PIECES_AHEAD):
+        j = min(k + step, last)
+        lo = km.nmax(R[ly.R_S0, j], start) if step else start
+        hi = km.nmin(R[ly.R_S_END, j], end) if step < PIECES_AHEAD - 1 else end
+        if j == last:
+            hi = end
+        fresh = (k + step <= last) or step == 0
+        turned += R[ly.R_CURVATURE, j] * km.nmax(hi - lo, 0.0) if fresh else 0.0
+    return turned / (end - start)
+
+
+@njit
+def _wind(W: FloatArray, rows: IntArray, group: int, alt: float) -> tuple[float, float]:
+    """(east, north) wind, m/s, of table ``group`` at alt (m): numpy.interp on its rows."""
+    first, n = rows[group], rows[group + 1] - rows[group]
+    if alt != alt:
+        return alt, alt
+    if alt > W[0, first + n - 1]:
+        return W[1, first + n - 1], W[2, first + n - 1]
+    if alt < W[0, first]:
+        return W[1, first], W[2, first]
+    j = first
+    while j < first + n - 1 and W[0, j + 1] <= alt:
+        j += 1
+    if j == first + n - 1 or W[0, j] == alt:
+        return W[1, j], W[2, j]
+    return _interp(W, 1, j, alt), _interp(W, 2, j, alt)
+
+
+@njit
+def _interp(W: FloatArray, row: int, j: int, alt: float) -> float:
+    """numpy.interp between table rows j and j + 1 (its NaN fallbacks included)."""
+    slope = (W[row, j + 1] - W[row, j]) / (W[0, j + 1] - W[0, j])
+    value = slope * (alt - W[0, j]) + W[row, j]
+    if value != value:
+        value = slope * (alt - W[0, j + 1]) + W[row, j + 1]
+        if value != value and W[row, j] == W[row, j + 1]:
+            value = W[row, j]
+    return value
+
+
+@njit
+def _aircraft(i: int, F: FloatArray, Z: IntArray, config: Int8Array, R: FloatArray,
+              W: FloatArray, wind_rows: IntArray, c: FloatArray, P: FloatArray, dt: float,
+              constant_mass: bool) -> None:  # fmt: skip
+    """One aircraft's step: Fleet._step_numpy's equations, in its operation order."""
+    # Locate: project on the piece, moving on to the next while past its end.
+    k, last = Z[ly.PIECE, i], Z[ly.LAST_PIECE, i]
+    x, y, v, heading = F[ly.X, i], F[ly.Y, i], F[ly.GS, i], F[ly.HEADING, i]
+    ds, cross, path_heading = _project(R, k, x, y, F[ly.DS, i] + v * dt)
+    while ds >= R[ly.R_S_END, k] - R[ly.R_S0, k] and k < last:
+        F[ly.DS, i] -= R[ly.R_S_END, k] - R[ly.R_S0, k]
+        k += 1
+        ds, cross, path_heading = _project(R, k, x, y, F[ly.DS, i] + v * dt)
+    Z[ly.PIECE, i] = k
+    F[ly.DS, i] = ds
+    alt = F[ly.ALT, i]
+    group = Z[ly.WIND_GROUP, i]
+    calm = group == -1
+    w_e, w_n = F[ly.WIND_E0, i], F[ly.WIND_N0, i]  # 0 in still air
+    if group >= 0:
+        w_e, w_n = _wind(W, wind_rows, group, alt)
+    if calm:
+        g_speed, track = v, heading
+    else:  # ground velocity V (sin psi, cos psi) + wind
+        gx, gy = v * math.sin(heading) + w_e, v * math.cos(heading) + w_n
+        g_speed, track = math.hypot(gx, gy), math.atan2(gx, gy)
+
+    # Lateral: psi_dot = G kappa - 2 zeta omega (e_psi + clip(omega e / (2 zeta G))), rad/s.
+    kappa = _curvature_ahead(R, k, last, ds, g_speed * P[ly.P_ANTICIPATION])
+    omega = TWO_PI / P[ly.P_PERIOD]
+    offset = km.clip(omega * cross / (2.0 * P[ly.P_DAMPING] * g_speed), -P[ly.P_MAX_INTERCEPT],
+                     P[ly.P_MAX_INTERCEPT])  # fmt: skip
+    e_psi = (track - path_heading + math.pi) % TWO_PI - math.pi
+    psi_dot = g_speed * kappa - 2.0 * P[ly.P_DAMPING] * omega * (e_psi + offset)
+    if not calm:  # the track rate as a heading rate through the air: chi_dot G/(V cos(wca))
+        psi_dot = psi_dot * g_speed / (v * km.nmax(math.cos(track - heading), 0.5))
+    max_bank, roll = P[ly.P_MAX_BANK], P[ly.P_ROLL_RATE] * dt
+    bank_cmd = km.clip(math.atan(v * psi_dot / G0), -max_bank, max_bank)  # tan(phi) = V psi_dot/g
+    bank = F[ly.BANK, i]
+    bank = bank + km.clip(bank_cmd - bank, -roll, roll)
+
+    # Speed along the reference profile v(s)^2 = v0^2 + 2 a ds, m/s.
+    ds_piece = km.nmax(ds, 0.0)
+    a_ref, v0 = R[ly.R_AIR_ACCEL, k], R[ly.R_AIR_V0, k]
+    v_ref = math.sqrt(km.nmax(v0 * v0 + 2.0 * a_ref * ds_piece, 1.0))
+    gs_rate = km.clip(a_ref * g_speed / v_ref + (v_ref - v) / P[ly.P_SPEED_TIME],
+                      -P[ly.P_MAX_ACCEL], P[ly.P_MAX_ACCEL])  # fmt: skip
+
+    # Vertical: h_dot = gradient G + (z_ref - h)/tau within [min_vs, max climb rate], m/s.
+    slope = R[ly.R_SLOPE, k]
+    z_ref = R[ly.R_Z0, k] + slope * ds_piece
+    error = z_ref - alt
+    vs = slope * g_speed + error / P[ly.P_ALT_TIME]
+    mass, dtemp = F[ly.MASS, i], F[ly.DTEMP, i]
+    rho = km.density(alt, dtemp)
+    climb = km.max_climb_rate(c, v, gs_rate, alt, mass, bank, dtemp, rho)
+    vs = km.clip(vs, P[ly.P_MIN_VS], km.clip(climb, 0.0, P[ly.P_MAX_VS]))
+    hold = slope == 0.0 and abs(error) < P[ly.P_CAPTURE]
+    if hold:
+        vs = 0.0
+    z_c = R[ly.R_CAPTURE_Z, k]  # level-off: a step reaching or passing z_c ends at it
+    reach = (z_c - alt) / dt
+    capture = (vs - reach) * np.sign(reach) >= 0.0
+    if capture:
+        vs = reach
+
+    # Performance on the flown state (Algorithms 1-2): TAS sqrt(V^2 + h_dot^2).
+    tas = math.hypot(v, vs)
+    thrust = km.thrust(c, tas, gs_rate, math.atan2(vs, v), alt, vs, mass, bank, dtemp, rho)
+    flow = km.fuel_flow(c, tas, alt, vs, thrust)
+
+    # Integrate: heading first (psi_dot = g tan(phi)/V), position on the step's mean heading.
+    new_heading = heading + G0 * math.tan(bank) / v * dt
+    mean_heading = 0.5 * (heading + new_heading)
+    mean_v = v + 0.5 * gs_rate * dt
+    F[ly.X, i] = x + (mean_v * math.sin(mean_heading) + w_e) * dt
+    F[ly.Y, i] = y + (mean_v * math.cos(mean_heading) + w_n) * dt
+    F[ly.ALT, i] = z_ref if hold else (z_c if capture else alt + vs * dt)
+    F[ly.HEADING, i] = new_heading % TWO_PI
+    v1 = v + gs_rate * dt
+    F[ly.GS, i] = v1
+    if calm:
+        F[ly.GROUND_SPEED, i] = v1
+    else:
+        F[ly.GROUND_SPEED, i] = math.hypot(v1 * math.sin(new_heading) + w_e,
+                                          v1 * math.cos(new_heading) + w_n)  # fmt: skip
+    F[ly.BANK, i] = bank
+    F[ly.FUEL, i] += flow * dt
+    if not constant_mass:
+        F[ly.MASS, i] = mass - flow * dt
+    F[ly.CROSS, i], F[ly.ALT_RATE, i], F[ly.GS_RATE, i] = cross, vs, gs_rate
+    F[ly.THRUST, i], F[ly.FUEL_FLOW, i] = thrust, flow
+    config[i] = km.configuration(vs)

@@ -1,0 +1,153 @@
+"""The compiled step kernel flies exactly as the numpy path (arsim.flight.kernel).
+
+Agreement is required to 1e-12 relative: each quantity's largest difference over the whole
+run, divided by its largest magnitude over the run (positions cross zero at the runway,
+so a pointwise relative difference means nothing there). The two are not bit for bit the
+same: numpy evaluates pow, exp, log, tan, atan and atan2 with its AVX-512 (SVML)
+routines where the CPU has them and numba with the C library's, which differ in the last
+bit for a few inputs in a hundred; the flight laws are stable, so those last-bit
+differences stay near 1e-15 and never flip a decision of the run (same events, same
+landings). On a CPU without AVX-512 numpy uses the C library too.
+"""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from arsim.performance import Bada3Performance, load_performance
+from arsim.performance.climb import max_climb_rate
+from arsim.sim import Scenario, Simulation, SimulationResult, trajectories
+
+RTOL = 1e-12
+COLUMNS = ("x_m", "y_m", "alt_m", "tas_mps", "gs_mps", "heading_deg", "fuel_kg", "mass_kg",
+           "thrust_n", "fuel_flow_kg_s", "alt_rate_mps", "bank_deg")  # fmt: skip
+
+WIND_FILE = """layers:
+  - {altitude_ft: 0, speed_kt: 12, from_deg: 100}
+  - {altitude_ft: 3000, speed_kt: 25, from_deg: 140}
+  - {altitude_ft: 8000, speed_kt: 40, from_deg: 200}
+"""
+
+CASES = {
+    "bada3": {"spacing_s": 90.0, "aircraft_to_gap": 4, "missed_approach": "ars"},
+    "openap": {"performance": "openap", "missed_approach": "ars", "aircraft_to_gap": 3},
+    "mixed": {"fleet": (("A320", 0.5), ("A333", 0.3), ("A388", 0.2)), "seed": 0,
+              "missed_type": "A320", "missed_approach": "ars"},
+    "wind-file": {"missed_approach": "ars", "aircraft_to_gap": 3},
+    "variable-mass": {"constant_mass": False, "missed_approach": "ars", "delta_temp_k": 12.0},
+}  # fmt: skip
+
+
+def fly(scenario: Scenario, mode: str, monkeypatch: pytest.MonkeyPatch) -> SimulationResult:
+    monkeypatch.setenv("ARSIM_KERNEL", mode)
+    sim = Simulation(scenario)
+    result = sim.run()
+    assert sim.fleet.uses_kernel() is (mode == "numba")  # the path asked for was flown
+    return result
+
+
+def worst(a: np.ndarray, b: np.ndarray) -> float:
+    """Largest |a - b| over the run relative to the largest |a| (NaN rows: both NaN)."""
+    assert np.array_equal(np.isnan(a), np.isnan(b))
+    ok = ~np.isnan(a)
+    scale = float(np.max(np.abs(a[ok]))) if ok.any() else 0.0
+    diff = float(np.max(np.abs(a[ok] - b[ok]))) if ok.any() else 0.0
+    return diff / scale if scale > 0 else diff
+
+
+@pytest.mark.parametrize("case", list(CASES))
+def test_kernel_and_numpy_fly_the_same_run(
+    case: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    spec = dict(CASES[case])
+    if case == "wind-file":
+        path = tmp_path / "wind.yaml"
+        path.write_text(WIND_FILE)
+        spec["wind_file"] = path
+    scenario = Scenario(**spec)
+    numpy_run, kernel_run = (fly(scenario, mode, monkeypatch) for mode in ("numpy", "numba"))
+    assert kernel_run.landed.keys() == numpy_run.landed.keys()
+    assert [(e.aircraft, e.kind, e.name) for e in kernel_run.events] == [
+        (e.aircraft, e.kind, e.name) for e in numpy_run.events
+    ]
+    a, b = trajectories(numpy_run), trajectories(kernel_run)
+    assert len(a) == len(b) and (a.aircraft.to_numpy() == b.aircraft.to_numpy()).all()
+    assert a.config.equals(b.config)  # the drag configuration of every record
+    differences = {c: worst(a[c].to_numpy(float), b[c].to_numpy(float)) for c in COLUMNS}
+    times = [(numpy_run.landed[i], kernel_run.landed[i]) for i in numpy_run.landed]
+    differences["landing_s"] = worst(*np.array(times).T)
+    assert max(differences.values()) <= RTOL, differences
+
+
+@pytest.mark.parametrize("name", ["bada3", "openap", "strict", "AT43", "C172"])
+def test_kernel_models_agree_with_the_numpy_models(name: str) -> None:
+    from numba import njit
+
+    from arsim import atmosphere
+    from arsim.performance import kernel_models as km
+
+    if name == "strict":
+        perf = Bada3Performance.load("A320", strict_paper=True)
+    elif name in ("bada3", "openap"):
+        perf = load_performance(name, "A320")
+    else:
+        perf = Bada3Performance.load(name)  # a turboprop and a piston: other formulas
+
+    @njit
+    def evaluate(c, tas, rate, gamma, alt, vs, m, bank, dt, rho, out):  # type: ignore[no-untyped-def]
+        for i in range(tas.size):
+            out[0, i] = km.thrust(c, tas[i], rate[i], gamma[i], alt[i], vs[i], m[i], bank[i],
+                                  dt[i], rho[i])  # fmt: skip
+            out[1, i] = km.max_climb_rate(c, tas[i], rate[i], alt[i], m[i], bank[i], dt[i], rho[i])
+            out[2, i] = km.fuel_flow(c, tas[i], alt[i], vs[i], out[0, i])
+            out[3, i] = km.density(alt[i], dt[i])
+
+    rng = np.random.default_rng(5)
+    n = 5000
+    m0 = perf.coefficients.reference_mass
+    tas, rate, vs = rng.uniform(40, 200, n), rng.uniform(-0.6, 0.6, n), rng.uniform(-12, 15, n)
+    vs[:500], vs[500:600] = 0.0, rng.choice([-1.0, 1.0], 100)  # level flight, the polar edges
+    alt, dtemp = rng.uniform(-300, 13500, n), rng.uniform(-30, 30, n)
+    mass, bank = rng.uniform(0.8, 1.2, n) * m0, rng.uniform(-0.6, 0.6, n)
+    gamma, rho = np.arctan2(vs, tas), atmosphere.density(alt, dtemp)
+    row = km.coefficient_row(perf)
+    assert row is not None
+    out = np.empty((4, n))
+    evaluate(row, tas, rate, gamma, alt, vs, mass, bank, dtemp, rho, out)
+    thrust = perf.thrust(tas, rate, gamma, alt, vs, mass, bank, dtemp, density=rho)
+    expected = {
+        "thrust": thrust,
+        "climb": max_climb_rate(perf, tas, rate, alt, mass, bank, dtemp, density=rho),
+        "fuel": perf.fuel_flow(tas, alt, vs, thrust),
+        "density": rho,
+    }
+    for j, (what, value) in enumerate(expected.items()):
+        assert worst(np.asarray(value, float), out[j]) <= RTOL, what
+
+
+def test_models_the_kernel_does_not_know_fly_the_numpy_path(a320: Bada3Performance) -> None:
+    from arsim.flight import Fleet, RouteTable
+    from arsim.performance import kernel_models as km
+
+    class Subclassed(Bada3Performance):  # may override any formula: not the kernel's
+        pass
+
+    other = Subclassed(a320.coefficients)
+    assert km.coefficient_row(other) is None
+    fleet = Fleet(2, a320, RouteTable())
+    assert fleet.uses_kernel()
+    fleet._model_index(other)  # a second model, as a mixed flow's spawn adds it
+    assert not fleet.uses_kernel()
+    assert not Fleet(1, a320, RouteTable(), kernel=False).uses_kernel()
+
+
+def test_the_cli_starts_without_numba() -> None:
+    code = ("import sys\nfrom arsim.cli import main\nsys.argv = ['arsim', '--help']\n"
+            "try:\n    main()\nexcept SystemExit:\n    pass\nassert 'numba' not in sys.modules\n")  # fmt: skip
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr

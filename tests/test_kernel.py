@@ -7,11 +7,13 @@ same: numpy evaluates pow, exp, log, tan, atan and atan2 with its AVX-512 (SVML)
 routines where the CPU has them and numba with the C library's, which differ in the last
 bit for a few inputs in a hundred; the flight laws are stable, so those last-bit
 differences stay near 1e-15 and never flip a decision of the run (same events, same
-landings). On a CPU without AVX-512 numpy uses the C library too.
+landings). On a CPU without AVX-512 numpy uses the C library too, and the two paths are
+then the same to the bit (checked below by switching numpy's AVX-512 off).
 """
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -84,6 +86,52 @@ def test_kernel_and_numpy_fly_the_same_run(
     assert max(differences.values()) <= RTOL, differences
 
 
+EXACT = """
+import os, sys
+from pathlib import Path
+import numpy as np
+from arsim.sim import Scenario, Simulation, trajectories
+spec = eval(sys.argv[1])
+if "wind_file" in spec:
+    spec["wind_file"] = Path(spec["wind_file"])
+runs = []
+for mode in ("numpy", "numba"):
+    os.environ["ARSIM_KERNEL"] = mode
+    runs.append(trajectories(Simulation(Scenario(**spec)).run()))
+for column in runs[0].columns:
+    a, b = runs[0][column].to_numpy(), runs[1][column].to_numpy()
+    if a.dtype.kind == "f":
+        assert np.array_equal(a, b, equal_nan=True), column
+    else:
+        assert runs[0][column].equals(runs[1][column]), column
+"""
+
+
+def _avx512() -> bool:
+    from numpy._core._multiarray_umath import __cpu_features__
+
+    return bool(__cpu_features__.get("AVX512F"))
+
+
+@pytest.mark.skipif(not _avx512(), reason="numpy uses the C library's math here anyway")
+def test_without_numpys_avx512_math_the_two_paths_are_bit_for_bit_equal(tmp_path: Path) -> None:
+    """The last-bit differences are numpy's SIMD math, not the operation order: with its
+    AVX-512 routines disabled numpy computes pow, atan2... as the C library does, and the
+    two paths then fly the same run to the bit (a wind table, a mixed fleet, variable mass).
+
+    Not OpenAP: with one aircraft airborne, OpenAP's ``ndarrayconvert`` hands ``C_L`` back
+    as a Python float and its ``cl**2`` is then C's pow(), which can differ in the last bit
+    from the ``cl * cl`` numpy does on arrays (and the kernel does always)."""
+    path = tmp_path / "wind.yaml"
+    path.write_text(WIND_FILE)
+    env = {**os.environ, "NPY_DISABLE_CPU_FEATURES": "X86_V4 AVX512_ICL AVX512_SPR"}
+    for spec in ({"wind_file": str(path), "missed_approach": "ars", "aircraft_to_gap": 3},
+                 CASES["variable-mass"], CASES["mixed"]):  # fmt: skip
+        done = subprocess.run([sys.executable, "-c", EXACT, repr(spec)], capture_output=True,
+                              text=True, env=env)  # fmt: skip
+        assert done.returncode == 0, done.stderr[-2000:]
+
+
 @pytest.mark.parametrize("name", ["bada3", "openap", "strict", "AT43", "C172"])
 def test_kernel_models_agree_with_the_numpy_models(name: str) -> None:
     from numba import njit
@@ -148,6 +196,7 @@ def test_models_the_kernel_does_not_know_fly_the_numpy_path(a320: Bada3Performan
 
 def test_the_cli_starts_without_numba() -> None:
     code = ("import sys\nfrom arsim.cli import main\nsys.argv = ['arsim', '--help']\n"
-            "try:\n    main()\nexcept SystemExit:\n    pass\nassert 'numba' not in sys.modules\n")  # fmt: skip
+            "try:\n    main()\nexcept SystemExit:\n    pass\n"
+            "assert 'numba' not in sys.modules\n")  # fmt: skip
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert done.returncode == 0, done.stderr

@@ -7,7 +7,9 @@ same operation order, so the kernel and the numpy path agree to rounding. One di
 cannot be removed: numpy computes pow, exp, log, tan, atan and atan2 with its SIMD
 (AVX-512/SVML) routines where the CPU has them, numba with the C library's; the two
 differ in the last bit for a few inputs in a hundred (``tests/test_kernel.py`` bounds
-what that does to whole runs).
+what that does to whole runs; without AVX-512 the two agree to the bit). And OpenAP,
+given one aircraft, hands its lift coefficient back as a Python float whose ``cl**2`` is
+C's pow(), not the ``cl * cl`` it computes on arrays and the kernel always computes.
 
 A model is a row of coefficients (:func:`coefficient_row`): column 0 its kind (BADA 3 or
 OpenAP), then the kind's coefficients at the indices below. A model of any other class,

@@ -196,7 +196,8 @@ class Fleet:
                 t = self._wind_tables
                 self.wind_table = np.array([np.concatenate([w.altitudes_m for w in t]),
                                             np.concatenate([w.east_mps for w in t]),
-                                            np.concatenate([w.north_mps for w in t])])  # fmt: skip
+                                            np.concatenate([w.north_mps for w in t])],
+                                           dtype=float)  # fmt: skip
                 self.wind_rows = np.cumsum([0] + [len(w.altitudes_m) for w in t], dtype=np.intp)
             self.wind_group[i] = self._wind_tables.index(wind)
         idx = np.array([i])

@@ -200,3 +200,21 @@ def test_the_cli_starts_without_numba() -> None:
             "assert 'numba' not in sys.modules\n")  # fmt: skip
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
+
+
+def test_a_copied_fleet_keeps_its_named_state_the_kernels_rows(a320: Bada3Performance) -> None:
+    import copy
+    import pickle
+
+    from arsim.airspace import Waypoint
+    from arsim.flight import Fleet, RouteTable, layout
+    from arsim.paths import ReferenceTrajectory
+
+    routes = RouteTable()
+    wps = [Waypoint("A", 0.0, 0.0, 1000.0, 110.0), Waypoint("B", 0.0, 60000.0, 1000.0, 110.0)]
+    fleet = Fleet(1, a320, routes)
+    fleet.spawn(0, routes.add(ReferenceTrajectory(wps)), 60000.0)
+    for other in (copy.deepcopy(fleet), pickle.loads(pickle.dumps(fleet))):
+        other.step(1.0)
+        assert other.y[0] == other.state[layout.Y, 0] > 0.0  # the kernel wrote what y shows
+        assert fleet.y[0] == 0.0  # and not into the original

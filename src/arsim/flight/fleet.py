@@ -93,9 +93,7 @@ class Fleet:
         # attribute a view of its row: the kernel takes the whole state in two arguments.
         self.state: FloatArray = np.zeros((len(FLOAT_ROWS), self.n))
         self.istate: IntArray = np.zeros((len(INT_ROWS), self.n), dtype=np.intp)
-        for rows, names in ((self.state, FLOAT_ROWS), (self.istate, INT_ROWS)):
-            for j, name in enumerate(names):
-                setattr(self, name, rows[j])
+        self._link_rows()
         self.active: BoolArray = np.zeros(self.n, dtype=bool)
         self.x: FloatArray
         self.y: FloatArray
@@ -142,6 +140,17 @@ class Fleet:
         self._coef: FloatArray | None = None
         self._coef_models = 0
         self.kernel_params: FloatArray = np.empty(0)
+
+    def _link_rows(self) -> None:
+        """Each named state attribute becomes the view of its row of ``state``/``istate``."""
+        for rows, names in ((self.state, FLOAT_ROWS), (self.istate, INT_ROWS)):
+            for j, name in enumerate(names):
+                setattr(self, name, rows[j])
+
+    def __setstate__(self, saved: dict[str, object]) -> None:
+        """Unpickled or deep-copied: the rows are views again (pickle copies each apart)."""
+        self.__dict__.update(saved)
+        self._link_rows()
 
     # -- routes -------------------------------------------------------------------------
 

@@ -86,7 +86,7 @@ def test_resume_after_the_procedure_file_changed_is_refused(
     assert snapshot(work) == before  # nothing written
     # Restored, it resumes, says so, and (stderr is no terminal) prints progress lines.
     shutil.copy(finished / "proc.yaml", work / "proc.yaml")
-    monkeypatch.setattr(progress, "PROGRESS_EVERY_S", 0.2)
+    monkeypatch.setattr(progress, "PROGRESS_EVERY_S", 0.01)  # its one case: well under 0.2 s
     again = _rerun(work)
     assert again.code == 0, again.stderr
     assert "resuming: 2 of 3 cases done in sw" in again.stderr

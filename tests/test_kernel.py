@@ -23,7 +23,7 @@ import pytest
 
 from arsim.performance import Bada3Performance, load_performance
 from arsim.performance.climb import max_climb_rate
-from arsim.sim import Scenario, Simulation, SimulationResult, trajectories
+from arsim.sim import Batch, Scenario, Simulation, SimulationResult, trajectories
 
 RTOL = 1e-12
 COLUMNS = ("x_m", "y_m", "alt_m", "tas_mps", "gs_mps", "heading_deg", "fuel_kg", "mass_kg",
@@ -47,9 +47,9 @@ CASES = {
 
 def fly(scenario: Scenario, mode: str, monkeypatch: pytest.MonkeyPatch) -> SimulationResult:
     monkeypatch.setenv("ARSIM_KERNEL", mode)
-    sim = Simulation(scenario)
-    result = sim.run()
-    assert sim.fleet.uses_kernel() is (mode == "numba")  # the path asked for was flown
+    batch = Batch([Simulation(scenario)])
+    result = batch.run()[0]
+    assert batch.fleet.uses_kernel() is (mode == "numba")  # the path asked for was flown
     return result
 
 

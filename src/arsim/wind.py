@@ -230,10 +230,16 @@ def _csv_rows(text: str, source: str) -> list[dict[str, Any]]:
 
 
 def load_wind_file(path: Path) -> Wind:
-    """The wind table in a YAML or CSV file (see the module), validated."""
+    """The wind table in a YAML or CSV file (see the module), validated (each text parsed
+    once per process: a sweep's thousands of scenarios read one file)."""
     source = str(path)
     text = specfile.read_text(path, source, kind="a wind file", error=WindFileError)
-    if path.suffix.lower() == ".csv":
+    return _parsed_wind(source, path.suffix.lower() == ".csv", text)
+
+
+@functools.lru_cache(maxsize=16)
+def _parsed_wind(source: str, csv_file: bool, text: str) -> Wind:
+    if csv_file:
         data: Any = {"layers": _csv_rows(text, source)}
     else:
         data = specfile.parse_yaml(
@@ -256,7 +262,7 @@ def load_wind_file(path: Path) -> Wind:
         np.asarray(alts) * FT,
         np.asarray([layer.speed_kt for layer in parsed.layers]) * KT,
         [layer.from_deg for layer in parsed.layers],
-        source=path.name,
+        source=Path(source).name,
     )
 
 
@@ -268,27 +274,12 @@ def check_wind(speed_mps: float, from_deg: float, file: Path | None) -> None:
         raise ArsimUserError("give a wind file or a uniform wind, not both", field="wind_file")
 
 
-def _load_once(path: Path) -> Wind:
-    """:func:`load_wind_file`, read once while the file is unchanged (a sweep's thousands
-    of scenarios share one file)."""
-    try:
-        st = path.stat()
-    except OSError:
-        return load_wind_file(path)  # its one-line error
-    return _load_cached(str(path.resolve()), st.st_mtime_ns, st.st_size)
-
-
-@functools.lru_cache(maxsize=16)
-def _load_cached(path: str, mtime_ns: int, size: int) -> Wind:
-    return load_wind_file(Path(path))
-
-
 def wind_from(speed_mps: float, from_deg: float, file: Path | None) -> Wind | None:
     """A scenario's wind: the file's table, else the uniform wind; None when calm."""
     if file is not None:
         if speed_mps != 0.0:
             raise ArsimUserError("give a wind file or a uniform wind, not both", field="wind_file")
-        table = _load_once(Path(file))
+        table = load_wind_file(Path(file))
         return None if table.is_calm else table
     if speed_mps == 0.0:
         check_range(from_deg, 0.0, 360.0, "wind_from_deg", "deg")

@@ -23,6 +23,7 @@ Choices where the paper is silent, made here:
 
 from __future__ import annotations
 
+import functools
 import importlib.resources
 import math
 from collections.abc import Mapping
@@ -30,6 +31,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from types import MappingProxyType
 
+from arsim import specfile
 from arsim.airspace import flyable
 from arsim.airspace.frame import GeoPoint, LocalFrame
 from arsim.airspace.holding import Holding, holding_turn_radius
@@ -38,7 +40,6 @@ from arsim.airspace.procedure_file import (
     ProcedureSpec,
     WaypointSpec,
     parse_yaml,
-    read_spec,
     validate,
 )
 from arsim.airspace.waypoint import Waypoint
@@ -389,10 +390,17 @@ def load_procedure(name_or_path: str | Path) -> Procedure:
     and reason.
     """
     if isinstance(name_or_path, Path) or Path(name_or_path).exists():
-        path = Path(name_or_path)
-        return Procedure(read_spec(path), str(name_or_path))
+        source = str(name_or_path)
+        text = specfile.read_text(Path(name_or_path), source, kind="a procedure file",
+                                  error=ProcedureFileError)  # fmt: skip
+        return _parsed(source, text)
     if _looks_like_path(name_or_path):
         raise ProcedureFileError("no such file", source=name_or_path)
-    source = f"{name_or_path} (bundled)"
-    spec = validate(parse_yaml(bundled_text(name_or_path), source), source)
-    return Procedure(spec, source)
+    return _parsed(f"{name_or_path} (bundled)", bundled_text(name_or_path))
+
+
+@functools.lru_cache(maxsize=32)
+def _parsed(source: str, text: str) -> Procedure:
+    """The procedure of a file's text, parsed and checked once per process for each text
+    (a Procedure does not change; a file edited since is another text)."""
+    return Procedure(validate(parse_yaml(text, source), source), source)

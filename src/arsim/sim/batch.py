@@ -17,6 +17,7 @@ from collections.abc import Callable, Sequence
 import numpy as np
 
 from arsim.flight import Fleet, RouteTable
+from arsim.flight.layout import FUEL
 from arsim.sim.engine import Simulation, SimulationError, SimulationResult
 from arsim.sim.records import RECORD_LEVELS, RecordBuffer
 from arsim.sim.scenario_run import EngineArrays
@@ -169,12 +170,18 @@ class Batch:
                 touched.add(k)
 
     def _non_physical(self) -> dict[int, int]:
-        """Scenario -> its first active aircraft whose state is not finite (or not moving)."""
+        """Scenario -> its first active aircraft whose state is not finite (or not moving).
+
+        One sum over the state rows x..fuel finds a NaN or infinity in any of them (the
+        values are far from overflow), so the usual step costs a few array operations.
+        """
         f = self.fleet
-        ok = np.isfinite(f.x) & np.isfinite(f.y) & np.isfinite(f.alt) & np.isfinite(f.fuel)
-        bad = np.flatnonzero(f.active & ~(ok & (f.gs > 0)))
+        finite = np.isfinite(f.state[: FUEL + 1].sum(axis=0))
+        bad_mask = f.active & ~(finite & (f.gs > 0))
+        if not bad_mask.any():
+            return {}
         found: dict[int, int] = {}
-        for g in bad[::-1]:
+        for g in np.flatnonzero(bad_mask)[::-1]:
             k = int(self.owner[g])
             found[k] = int(g) - int(self.base[k])
         return dict(sorted(found.items()))

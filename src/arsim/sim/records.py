@@ -13,6 +13,7 @@ import numpy as np
 import numpy.typing as npt
 import pandas as pd
 
+from arsim.flight.layout import FLOAT_ROWS
 from arsim.performance import CONFIG_NAMES
 
 if TYPE_CHECKING:
@@ -54,15 +55,36 @@ RECORD_LEVELS = {"all": _FIELDS, "separation": SEPARATION_FIELDS, "none": ()}
 """What a simulation records of its aircraft, by name: every field, the monitor's, none."""
 
 
+_ROWS = ("x", "y", "alt", "heading", "gs", "bank", "gs_rate", "alt_rate", "thrust",
+         "fuel_flow", "fuel", "mass", "ground_speed", "cross")  # fmt: skip
+"""The fleet's state rows a full record keeps; the fields are derived from them once."""
+_SEPARATION_ROWS = ("x", "y", "alt", "ground_speed")
+
+
+def _row_numbers(names: tuple[str, ...]) -> npt.NDArray[np.intp]:
+    """The rows of the fleet's float state (:mod:`arsim.flight.layout`) named."""
+    return np.array([FLOAT_ROWS.index(n) for n in names], dtype=np.intp)
+
+
+_FULL_INDEX = _row_numbers(_ROWS)[:, None]
+_SEPARATION_INDEX = _row_numbers(_SEPARATION_ROWS)[:, None]
+
+
 class RecordBuffer:
     """Chunks of records (one chunk per record time), concatenated on demand.
 
     ``fields``: the columns kept (default all of them; ``aircraft`` and ``t_s`` always).
+    A record gathers the state rows it keeps in one operation; what is derived from them
+    (degrees, TAS, flight path angle) is computed once, over all records, when the
+    columns are first read.
     """
 
     def __init__(self, fields: tuple[str, ...] = _FIELDS) -> None:
         self._chunks: list[dict[str, npt.NDArray[np.generic]]] = []
         self.fields = tuple(f for f in _FIELDS if f in {"aircraft", "t_s", *fields})
+        self._full = self.fields != SEPARATION_FIELDS
+        """Every field but the separation monitor's few kept: rows gathered, derived later."""
+        self._raw: list[tuple[Any, ...]] = []
         self._trail_key: tuple[tuple[int, int], ...] | None = None
         self._trail_rules: list[TrailRule] = []
         self._trail_ids = np.empty(0, dtype=np.intp)
@@ -70,7 +92,7 @@ class RecordBuffer:
         self._trail_other: list[tuple[int, TrailRule]] = []
 
     def __len__(self) -> int:
-        return sum(len(c["aircraft"]) for c in self._chunks)
+        return sum(len(c["aircraft"]) for c in self._chunks) + sum(r[1].size for r in self._raw)
 
     def append(
         self,
@@ -94,7 +116,6 @@ class RecordBuffer:
         i = np.flatnonzero(fleet.active if recorded is None else fleet.active & recorded)
         if i.size == 0:
             return
-        gs, vs = fleet.gs[i], fleet.alt_rate[i]
         progress = routes.s0[fleet.piece[i]] + fleet.ds[i]
         climbing = progress < climb_end[i]
         to_threshold = np.where(
@@ -103,38 +124,49 @@ class RecordBuffer:
         on_final = climbing | (progress >= final_start[i])
         if trail_rules:
             self._trail(trail_rules, i, progress, t, on_final, to_threshold)
-        if self.fields == SEPARATION_FIELDS:
-            self._chunks.append(
-                {"aircraft": i.astype(np.int32), "t_s": np.full(i.size, t),
-                 "x_m": fleet.x[i], "y_m": fleet.y[i], "alt_m": fleet.alt[i],
-                 "gs_mps": fleet.ground_speed[i], "on_final": on_final,
-                 "dist_to_threshold_m": to_threshold}
-            )  # fmt: skip
+        rows = _FULL_INDEX if self._full else _SEPARATION_INDEX
+        block = fleet.state[rows, i]  # one gather: a row per state quantity
+        if self._full:
+            self._raw.append((t, i, block, on_final, to_threshold, fleet.config[i], phase[i]))
+        else:
+            self._raw.append((t, i, block, on_final, to_threshold))
+
+    def _finish(self) -> None:
+        """The records gathered so far as one chunk of columns (the derived ones computed)."""
+        if not self._raw:
             return
-        chunk = {
+        raw, self._raw = self._raw, []
+        i = np.concatenate([r[1] for r in raw])
+        block = np.concatenate([r[2] for r in raw], axis=1)
+        row = dict(zip(_ROWS if self._full else _SEPARATION_ROWS, block, strict=True))
+        columns = {
             "aircraft": i.astype(np.int32),
-            "t_s": np.full(i.size, t),
-            "x_m": fleet.x[i],
-            "y_m": fleet.y[i],
-            "alt_m": fleet.alt[i],
-            "heading_deg": np.degrees(fleet.heading[i]),
-            "gs_mps": fleet.ground_speed[i],  # over the ground (gs in still air)
-            "tas_mps": np.hypot(gs, vs),
-            "tas_rate_mps2": fleet.gs_rate[i],
-            "alt_rate_mps": vs,
-            "gamma_deg": np.degrees(np.arctan2(vs, gs)),
-            "bank_deg": np.degrees(fleet.bank[i]),
-            "config": fleet.config[i],
-            "thrust_n": fleet.thrust[i],
-            "fuel_flow_kg_s": fleet.fuel_flow[i],
-            "fuel_kg": fleet.fuel[i],
-            "mass_kg": fleet.mass[i],
-            "phase": phase[i],
-            "on_final": on_final,
-            "dist_to_threshold_m": to_threshold,
-            "cross_track_m": fleet.cross[i],
+            "t_s": np.repeat([r[0] for r in raw], [r[1].size for r in raw]).astype(float),
+            "x_m": row["x"],
+            "y_m": row["y"],
+            "alt_m": row["alt"],
+            "gs_mps": row["ground_speed"],  # over the ground (gs in still air)
+            "on_final": np.concatenate([r[3] for r in raw]),
+            "dist_to_threshold_m": np.concatenate([r[4] for r in raw]),
         }
-        self._chunks.append({name: chunk[name] for name in self.fields})
+        if self._full:
+            gs, vs = row["gs"], row["alt_rate"]
+            columns |= {
+                "heading_deg": np.degrees(row["heading"]),
+                "tas_mps": np.hypot(gs, vs),
+                "tas_rate_mps2": row["gs_rate"],
+                "alt_rate_mps": vs,
+                "gamma_deg": np.degrees(np.arctan2(vs, gs)),
+                "bank_deg": np.degrees(row["bank"]),
+                "config": np.concatenate([r[5] for r in raw]),
+                "thrust_n": row["thrust"],
+                "fuel_flow_kg_s": row["fuel_flow"],
+                "fuel_kg": row["fuel"],
+                "mass_kg": row["mass"],
+                "phase": np.concatenate([r[6] for r in raw]),
+                "cross_track_m": row["cross"],
+            }
+        self._chunks.append({name: columns[name] for name in self.fields})
 
     def _trail(
         self,
@@ -181,9 +213,15 @@ class RecordBuffer:
         part keeps the (time, aircraft) order of the whole.
         """
         parts = [RecordBuffer(self.fields) for _ in base]
+        self._finish()
         if not self._chunks:
             return parts
         columns = self.columns()
+        if len(parts) == 1:  # a batch of one: the records are its own, as they are
+            chunk = dict(columns)
+            chunk["aircraft"] = (chunk["aircraft"] - base[0]).astype(np.int32)
+            parts[0]._chunks.append(chunk)
+            return parts
         scenario = owner[columns["aircraft"]]
         order = np.argsort(scenario, kind="stable")
         grouped = {name: col[order] for name, col in columns.items()}
@@ -198,6 +236,7 @@ class RecordBuffer:
 
     def columns(self) -> dict[str, npt.NDArray[np.generic]]:
         """Each kept field over all records, in (time, aircraft) order (empty when none)."""
+        self._finish()
         if not self._chunks:
             return {name: np.empty(0) for name in self.fields}
         if len(self._chunks) > 1:  # concatenated once and kept: later calls are free

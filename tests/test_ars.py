@@ -129,10 +129,37 @@ def test_the_cheapest_separated_maneuver_is_chosen() -> None:
     plan = system.plan(ctx, gap)
     assert isinstance(plan, Plan)
     # Every maneuver of the family that meets the slot predicts at least as much fuel.
-    ranked = [system._build(ctx, gap, t) for t in _timed(system, ctx, gap)]
-    fuels = sorted(b[1] for b in ranked if b is not None)
+    ranked = system._build(ctx, gap, _timed(system, ctx, gap))
+    fuels = sorted(b[1] for b in ranked)
     assert plan.predicted_fuel_kg == pytest.approx(fuels[0])
     assert plan.alternatives == len(fuels) - 1 - plan.refused_for_conflict
+
+
+def test_climbs_and_fuel_of_all_candidates_together_are_each_alone_to_the_bit() -> None:
+    """The planner evaluates the go-around climbs and the fuel of its candidates in one
+    call of the performance model; each is what it is when evaluated alone."""
+    from arsim.atc.ars.prediction import predicted_fuel, predicted_fuels
+    from arsim.paths.go_around import go_around_climb, go_around_climbs
+
+    ctx = context(90.0, 4)
+    system = ars(4)
+    gap = system.find_gaps(ctx)[0]
+    timed = _timed(system, ctx, gap)[:9]
+    refs = [system._reference(ctx, gap, t) for t in timed]
+    z0 = [ctx.alt] * len(refs)
+    z1 = [t.waypoints[0].z for t in timed]
+    z1[1] = ctx.alt - 1.0  # one already there: None, and no gap left in the others
+    together = go_around_climbs(refs, PERFORMANCE, 58000.0, 3.0, z0, z1)
+    assert together[1] is None
+    for ref, a, b, climb in zip(refs, z0, z1, together, strict=True):
+        alone = go_around_climb(ref, PERFORMANCE, 58000.0, 3.0, a, b)
+        assert (alone is None) == (climb is None)
+        if climb is not None:
+            assert np.array_equal(alone[0], climb[0]) and np.array_equal(alone[1], climb[1])
+    until = [ref.eta("MAPT") for ref in refs]
+    fuels = predicted_fuels(ctx, refs, until)
+    assert fuels == [predicted_fuel(ctx, r, u) for r, u in zip(refs, until, strict=True)]
+    assert predicted_fuels(ctx, [], []) == []
 
 
 def test_traffic_on_one_side_makes_the_other_side_chosen() -> None:

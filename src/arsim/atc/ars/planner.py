@@ -28,7 +28,7 @@ from arsim.airspace import Waypoint
 from arsim.atc.ars import gaps as gap_search
 from arsim.atc.ars.gaps import Gap
 from arsim.atc.ars.maneuver import JoinPoint, Maneuver, Start, family
-from arsim.atc.ars.prediction import predicted_fuel, predicted_separation
+from arsim.atc.ars.prediction import predicted_fuels, predicted_separation
 from arsim.atc.ars.settings import ArsSettings
 from arsim.atc.ars.trail import TrailMetric
 from arsim.atc.decision import Infeasible, binding
@@ -39,7 +39,7 @@ from arsim.atc.missed_approach import (
 )
 from arsim.paths import ReferenceTrajectory
 from arsim.paths.dubins import DubinsPath
-from arsim.paths.go_around import with_go_around
+from arsim.paths.go_around import with_go_arounds
 from arsim.paths.schedule import DEFAULT_MAX_ACCEL, plan_legs, schedule_duration
 from arsim.paths.wind_timing import schedule_duration_in_wind
 from arsim.units import KT
@@ -175,10 +175,7 @@ class AircraftReinjectionSystem:
                     gap.leader,
                 )  # fmt: skip
             return binding(findings)
-        built = sorted(
-            (b for b in (self._build(ctx, gap, t) for t in timed) if b is not None),
-            key=lambda b: b[1],
-        )  # cheapest first
+        built = sorted(self._build(ctx, gap, timed), key=lambda b: b[1])  # cheapest first
         refused = 0
         for n, (t, fuel, ref) in enumerate(built):
             trail = TrailMetric.of(ref, approach, _remaining(ctx), t.maneuver)
@@ -319,10 +316,26 @@ class AircraftReinjectionSystem:
         return _Timed(m, s3, wps, None if legs is None else tuple(legs))
 
     def _build(
-        self, ctx: MissedApproachContext, gap: Gap, t: _Timed
-    ) -> tuple[_Timed, float, ReferenceTrajectory] | None:
-        """The maneuver's whole reference (to the threshold) and its predicted fuel; None
-        when the reference reaches the join faster than the approach speed there."""
+        self, ctx: MissedApproachContext, gap: Gap, timed: list[_Timed]
+    ) -> list[tuple[_Timed, float, ReferenceTrajectory]]:
+        """Each timed maneuver's whole reference (to the threshold) and its predicted fuel,
+        in the order given; without those whose reference reaches the join faster than the
+        approach speed there. The go-around climbs and the fuel of all are evaluated
+        together (:func:`~arsim.paths.go_around.with_go_arounds`, ``predicted_fuels``)."""
+        refs = [self._reference(ctx, gap, t) for t in timed]
+        if self.settings.go_around == "performance" and ctx.performance is not None:
+            refs = with_go_arounds(
+                refs, ctx.performance, ctx.mass_kg, ctx.delta_temp_k,
+                [t.waypoints[0].z for t in timed],
+            )  # fmt: skip
+        kept = [(t, ref) for t, ref in zip(timed, refs, strict=True) if _joins_at_speed(t, ref)]
+        fuels = predicted_fuels(
+            ctx, [ref for _, ref in kept], [ref.eta(ctx.procedure.mapt.name) for _, ref in kept]
+        )
+        return [(t, fuel, ref) for (t, ref), fuel in zip(kept, fuels, strict=True)]
+
+    def _reference(self, ctx: MissedApproachContext, gap: Gap, t: _Timed) -> ReferenceTrajectory:
+        """The maneuver's reference through its waypoints and on along the approach."""
         approach = gap.ghost
         rest = [
             wp
@@ -335,7 +348,7 @@ class AircraftReinjectionSystem:
             join = t.waypoints[-1]
             heading = join.course if math.isfinite(join.course) else t.legs[-1].end[2]
             legs = [*t.legs, *plan_legs(rest, (join.x, join.y, heading), join.speed, bank)]
-        ref = ReferenceTrajectory(
+        return ReferenceTrajectory(
             [*t.waypoints, *rest],
             ctx.pose,
             start_alt=ctx.alt,
@@ -346,18 +359,6 @@ class AircraftReinjectionSystem:
             wind=ctx.wind,
             _legs=legs,
         )
-        if self.settings.go_around == "performance" and ctx.performance is not None:
-            ref = with_go_around(
-                ref, ctx.performance, ctx.mass_kg, ctx.delta_temp_k, t.waypoints[0].z
-            )
-        join = t.waypoints[-1]
-        at_join = float(
-            ref.state_at_distance(ref.waypoint_distances[len(t.waypoints) - 1]).airspeed
-        )
-        if at_join > join.speed + JOIN_SPEED_TOLERANCE_MPS:
-            return None
-        until = ref.eta(ctx.procedure.mapt.name)
-        return t, predicted_fuel(ctx, ref, until), ref
 
     def _clearance(self, ctx: MissedApproachContext, plan: Plan) -> Clearance:
         join = plan.waypoints[-1]
@@ -398,6 +399,12 @@ class AircraftReinjectionSystem:
             phase="reinjection",
             join_fix=plan.join_fix,
         )
+
+
+def _joins_at_speed(t: _Timed, ref: ReferenceTrajectory) -> bool:
+    """Whether the reference reaches the join no faster than the approach speed there."""
+    at_join = float(ref.state_at_distance(ref.waypoint_distances[len(t.waypoints) - 1]).airspeed)
+    return not at_join > t.waypoints[-1].speed + JOIN_SPEED_TOLERANCE_MPS
 
 
 def _remaining(ctx: MissedApproachContext) -> float:

@@ -9,6 +9,7 @@ monitor would report of the ideal aircraft.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -106,9 +107,38 @@ def predicted_fuel(ctx: MissedApproachContext, ref: ReferenceTrajectory, until_s
     Thrust and fuel flow on the ideal aircraft sampled every ``FUEL_STEP_S``: TAS, its
     rate, path angle, altitude and its rate from the reference, bank atan(V psi_dot / g).
     """
+    return predicted_fuels(ctx, [ref], [until_s])[0]
+
+
+def predicted_fuels(
+    ctx: MissedApproachContext, refs: Sequence[ReferenceTrajectory], until_s: Sequence[float]
+) -> list[float]:
+    """:func:`predicted_fuel` of many references, the thrust and fuel flow of all in one
+    call of the performance model (it is elementwise: each the same to the bit as alone)."""
     perf = ctx.performance
     if perf is None:
-        return math.nan
+        return [math.nan] * len(refs)
+    if not refs:
+        return []
+    samples = [_fuel_sample(ctx, ref, until) for ref, until in zip(refs, until_s, strict=True)]
+    tas, tas_rate, gamma, alt, alt_rate, bank = (
+        np.concatenate(col) for col in zip(*(s[1:] for s in samples), strict=True)
+    )
+    thrust = perf.thrust(tas, tas_rate, gamma, alt, alt_rate, ctx.mass_kg, bank, ctx.delta_temp_k)
+    flows = perf.fuel_flow(tas, alt, alt_rate, thrust)
+    bounds = np.cumsum([0, *(s[0].size for s in samples)])
+    out = []
+    for (t, *_), lo, hi in zip(samples, bounds[:-1], bounds[1:], strict=True):
+        flow = flows[lo:hi]
+        out.append(float(np.sum(0.5 * (flow[1:] + flow[:-1]) * np.diff(t))))
+    return out
+
+
+def _fuel_sample(
+    ctx: MissedApproachContext, ref: ReferenceTrajectory, until_s: float
+) -> tuple[np.ndarray, ...]:
+    """Sample times (s), then TAS (m/s), its rate (m/s^2), path angle (rad), altitude (m),
+    its rate (m/s) and bank (rad) of the reference every ``FUEL_STEP_S`` to ``until_s``."""
     t = np.arange(ctx.t, until_s + FUEL_STEP_S, FUEL_STEP_S)
     st = ref.state_at(t)
     tas = st.tas
@@ -116,8 +146,4 @@ def predicted_fuel(ctx: MissedApproachContext, ref: ReferenceTrajectory, until_s
     turn_rate = np.gradient(np.unwrap(st.heading), FUEL_STEP_S)
     bank = np.arctan(st.ground_speed * np.abs(turn_rate) / G0)
     gamma = np.arctan2(st.alt_rate, st.airspeed)  # through the air (ground speed in still air)
-    thrust = perf.thrust(
-        tas, tas_rate, gamma, st.alt, st.alt_rate, ctx.mass_kg, bank, ctx.delta_temp_k
-    )
-    flow = perf.fuel_flow(tas, st.alt, st.alt_rate, thrust)
-    return float(np.sum(0.5 * (flow[1:] + flow[:-1]) * np.diff(t)))
+    return t, tas, tas_rate, gamma, st.alt, st.alt_rate, bank

@@ -325,3 +325,31 @@ def test_end_pose_in_closed_form_is_the_sampled_end(
     for path in (shortest_path(start, (x1, y1, h1), r), path_to_point(start, (x1, y1), r)):
         x, y, h = path.sample(path.length)
         assert path.end == (float(x), float(y), float(h))
+
+
+def test_the_shortest_path_is_the_first_shortest_word_to_the_bit() -> None:
+    """shortest_path builds the four circle centres once for all six words; each word's
+    segments are then what word_segments gives of that word alone (the same bits), and
+    the path is the first of the shortest in WORDS' order."""
+    from arsim.paths.dubins import word_segments
+
+    rng = np.random.default_rng(14)
+    for n in range(3000):
+        r = float(rng.uniform(100.0, 3000.0))
+        a = (*rng.uniform(-2e4, 2e4, 2), float(rng.uniform(-7.0, 7.0)))
+        if n % 3 == 0:  # near: the CCC words compete
+            b = (a[0] + rng.uniform(-3 * r, 3 * r), a[1] + rng.uniform(-3 * r, 3 * r), 1.0)
+        elif n % 3 == 1:  # ahead on the same heading: a straight
+            d = float(rng.uniform(0.0, 2e4))
+            b = (a[0] + d * math.sin(a[2]), a[1] + d * math.cos(a[2]), a[2])
+        else:
+            b = (*rng.uniform(-2e4, 2e4, 2), float(rng.uniform(-7.0, 7.0)))
+        path = shortest_path(a, b, r)
+        lengths = {}
+        for w in WORDS:
+            seg = word_segments(a, b, r, w)
+            if seg is not None:
+                lengths[w] = float(sum(seg))
+        assert path.segments == word_segments(a, b, r, path.word)
+        assert path.length == min(lengths.values())
+        assert next(w for w in WORDS if lengths.get(w) == path.length) == path.word

@@ -84,71 +84,64 @@ def _root(square: float, scale: float) -> float | None:
     return 0.0 if square > -_TANGENT_EPS * scale * scale else None
 
 
-Centres = dict[tuple[int, float], tuple[float, float]]
-"""Turn circle centres of the start (0) and end (1) poses by turn sign, m."""
+Segments = tuple[float, float, float]
+"""Lengths of the three letters of a word between two poses, m."""
 
 
-def _centres(start: Pose, end: Pose, r: float) -> Centres:
-    """The four turn circle centres every word is built from, computed once."""
-    return {(i, sign): _centre(pose, sign, r) for i, pose in enumerate((start, end))
-            for sign in (-1.0, 1.0)}  # fmt: skip
+# The words below take the headings h0, h1 (rad) of the start and end poses and the
+# centres (cx0, cy0), (cx1, cy1) (m) of the start's and the end's circle of the word's
+# first and last letter, so that the centres are computed once for all six words.
 
 
 def _csc_same(
-    start: Pose, end: Pose, r: float, sign: float, c: Centres | None = None
-) -> tuple[float, ...]:
+    h0: float, h1: float, r: float, sign: float, cx0: float, cy0: float, cx1: float, cy1: float
+) -> Segments:
     """Segment lengths (m) of LSL (sign -1) or RSR (sign +1)."""
-    c = c or _centres(start, end, r)
-    cx0, cy0 = c[0, sign]
-    cx1, cy1 = c[1, sign]
     dx, dy = cx1 - cx0, cy1 - cy0
     p = math.hypot(dx, dy)
-    psi = start[2] if p < _COINCIDENT_EPS else _bearing(dx, dy)
-    t = _mod2pi(sign * (psi - start[2]))
-    q = _mod2pi(sign * (end[2] - psi))
+    psi = h0 if p < _COINCIDENT_EPS else _bearing(dx, dy)
+    t = _mod2pi(sign * (psi - h0))
+    q = _mod2pi(sign * (h1 - psi))
     return (r * t, p, r * q)
 
 
 def _csc_opposite(
-    start: Pose, end: Pose, r: float, sign: float, c: Centres | None = None
-) -> tuple[float, ...] | None:
+    h0: float, h1: float, r: float, sign: float, cx0: float, cy0: float, cx1: float, cy1: float
+) -> Segments | None:
     """Segment lengths (m) of LSR (sign -1) or RSL (sign +1); None when the circles overlap."""
-    c = c or _centres(start, end, r)
-    cx0, cy0 = c[0, sign]
-    cx1, cy1 = c[1, -sign]
     dx, dy = cx1 - cx0, cy1 - cy0
     p = _root(dx * dx + dy * dy - 4.0 * r * r, 2.0 * r)
     if p is None:
         return None
     # The centre-to-centre vector is p along the straight and 2r across it, towards -sign.
     psi = _bearing(dx, dy) + sign * math.atan2(2.0 * r, p)
-    t = _mod2pi(sign * (psi - start[2]))
-    q = _mod2pi(-sign * (end[2] - psi))
+    t = _mod2pi(sign * (psi - h0))
+    q = _mod2pi(-sign * (h1 - psi))
     return (r * t, p, r * q)
 
 
 def _ccc(
-    start: Pose, end: Pose, r: float, sign: float, c: Centres | None = None
-) -> tuple[float, ...] | None:
-    """Segment lengths (m) of RLR (sign +1) or LRL (sign -1), shorter middle-circle placement."""
-    c = c or _centres(start, end, r)
-    cx0, cy0 = c[0, sign]
-    cx1, cy1 = c[1, sign]
+    h0: float, h1: float, r: float, sign: float, cx0: float, cy0: float, cx1: float, cy1: float
+) -> Segments | None:
+    """Segment lengths (m) of RLR (sign +1) or LRL (sign -1), shorter middle-circle placement.
+
+    The middle circle's centre is 2r from both, h = sqrt(4 r^2 - d^2 / 4) off the
+    centre-to-centre line of length d, on either side."""
     dx, dy = cx1 - cx0, cy1 - cy0
     d = math.hypot(dx, dy)
     h = _root(4.0 * r * r - 0.25 * d * d, 2.0 * r)
     if h is None:
         return None
-    ux, uy = (dx / d, dy / d) if d > 0.0 else (math.sin(start[2]), math.cos(start[2]))
-    best: tuple[float, ...] | None = None
+    ux, uy = (dx / d, dy / d) if d > 0.0 else (math.sin(h0), math.cos(h0))
+    best: Segments | None = None
     for side in (1.0, -1.0):
         mx = cx0 + 0.5 * dx + side * h * uy
         my = cy0 + 0.5 * dy - side * h * ux
         psi_a = _on_circle_heading(mx - cx0, my - cy0, sign)
         psi_b = _on_circle_heading(cx1 - mx, cy1 - my, -sign)
-        t = _mod2pi(sign * (psi_a - start[2]))
+        t = _mod2pi(sign * (psi_a - h0))
         p = _mod2pi(-sign * (psi_b - psi_a))
-        q = _mod2pi(sign * (end[2] - psi_b))
+        q = _mod2pi(sign * (h1 - psi_b))
         lengths = (r * t, r * p, r * q)
         if best is None or sum(lengths) < sum(best):
             best = lengths
@@ -159,8 +152,8 @@ def _pose(pose: Sequence[float], name: str) -> Pose:
     """A pose as three finite floats (x m, y m, heading rad)."""
     if len(pose) != 3:
         raise InputRangeError("a pose is (x, y, heading)", field=name)
-    x, y, h = (float(v) for v in pose)
-    if not all(math.isfinite(v) for v in (x, y, h)):
+    x, y, h = float(pose[0]), float(pose[1]), float(pose[2])
+    if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(h)):
         raise InputRangeError("pose must be finite", field=name)
     return (x, y, h)
 
@@ -228,17 +221,14 @@ def word_segments(
     return _segments(a, b, r, word)
 
 
-def _segments(
-    a: Pose, b: Pose, r: float, word: str, c: Centres | None = None
-) -> tuple[float, ...] | None:
-    """Segment lengths of ``word`` between validated poses a and b at radius r, m (``c``:
-    their turn circle centres, when known)."""
-    sign = _SIGN[word[0]]
+def _segments(a: Pose, b: Pose, r: float, word: str) -> Segments | None:
+    """Segment lengths of ``word`` between validated poses a and b at radius r, m."""
+    first, last = _SIGN[word[0]], _SIGN[word[2]]
+    c0, c1 = _centre(a, first, r), _centre(b, last, r)
     if word[1] == "S":
-        if word[0] == word[2]:
-            return _csc_same(a, b, r, sign, c)
-        return _csc_opposite(a, b, r, sign, c)
-    return _ccc(a, b, r, sign, c)
+        csc = _csc_same if first == last else _csc_opposite
+        return csc(a[2], b[2], r, first, *c0, *c1)
+    return _ccc(a[2], b[2], r, first, *c0, *c1)
 
 
 def word_path(
@@ -262,15 +252,33 @@ def shortest_path(start: Sequence[float], end: Sequence[float], radius: float) -
     a, b, r = _pose(start, "start"), _pose(end, "end"), _radius(radius)
     if _same_point(a, b[0], b[1], r) and _mod2pi(b[2] - a[2]) == 0.0:
         return DubinsPath(a, "LSL", (0.0, 0.0, 0.0), r)
-    best: tuple[str, tuple[float, ...]] | None = None
+    word, segments = _shortest(a, b, r)
+    return DubinsPath(a, word, segments, r)
+
+
+def _shortest(a: Pose, b: Pose, r: float) -> tuple[str, Segments]:
+    """The shortest of the six words between validated poses (the first of equals in
+    ``WORDS``' order), from the four turn circle centres computed once."""
+    h0, h1 = a[2], b[2]
+    lx0, ly0 = _centre(a, -1.0, r)
+    rx0, ry0 = _centre(a, 1.0, r)
+    lx1, ly1 = _centre(b, -1.0, r)
+    rx1, ry1 = _centre(b, 1.0, r)
+    candidates = (
+        ("LSL", _csc_same(h0, h1, r, -1.0, lx0, ly0, lx1, ly1)),
+        ("RSR", _csc_same(h0, h1, r, 1.0, rx0, ry0, rx1, ry1)),
+        ("LSR", _csc_opposite(h0, h1, r, -1.0, lx0, ly0, rx1, ry1)),
+        ("RSL", _csc_opposite(h0, h1, r, 1.0, rx0, ry0, lx1, ly1)),
+        ("RLR", _ccc(h0, h1, r, 1.0, rx0, ry0, rx1, ry1)),
+        ("LRL", _ccc(h0, h1, r, -1.0, lx0, ly0, lx1, ly1)),
+    )
+    best: tuple[str, Segments] | None = None
     best_length = math.inf
-    centres = _centres(a, b, r)
-    for word in WORDS:
-        segments = _segments(a, b, r, word, centres)
+    for word, segments in candidates:
         if segments is not None and (best is None or float(sum(segments)) < best_length):
             best, best_length = (word, segments), float(sum(segments))
     assert best is not None  # LSL and RSR always exist
-    return DubinsPath(a, best[0], best[1], r)
+    return best
 
 
 def _same_point(start: Pose, px: float, py: float, r: float) -> bool:

@@ -46,36 +46,37 @@ def altitude_table(
         for i in range(len(lengths))
         if lengths[i] > 0.0
     ] or [(0.0, z[-1], 0.0)]
-    if vertical is not None:
-        alt_rows = _with_vertical(alt_rows, vertical, leg_s0, z, length)
     a_s0, a_z0, a_slope = (np.array(col, dtype=float) for col in zip(*alt_rows, strict=True))
+    if vertical is not None:
+        return _with_vertical((a_s0, a_z0, a_slope), vertical, leg_s0, z, length)
     return a_s0, a_z0, a_slope
 
 
+Table = tuple[FloatArray, FloatArray, FloatArray]
+
+
 def _with_vertical(
-    rows: list[tuple[float, float, float]],
+    rows: Table,
     vertical: tuple[ArrayLike, ArrayLike],
     leg_s0: FloatArray,
     z: Sequence[float],
     length: float,
-) -> list[tuple[float, float, float]]:
+) -> Table:
     """Altitude rows (start s, z, slope) with ``vertical`` in place of the first stretch."""
     vs, vz = np.asarray(vertical[0], dtype=float), np.asarray(vertical[1], dtype=float)
     if vs.size < 2 or vs[0] != 0.0 or np.any(np.diff(vs) <= 0.0):
         raise InputRangeError("needs increasing distances from 0", field="vertical")
     end = min(float(vs[-1]), length)
     slopes = np.diff(vz) / np.diff(vs)
-    out = [
-        (float(vs[i]), float(vz[i]), float(slopes[i])) for i in range(vs.size - 1) if vs[i] < end
-    ]
+    climb = vs[:-1] < end
+    out = [vs[:-1][climb], vz[:-1][climb], slopes[climb]]
     z_end = float(np.interp(end, vs, vz))
     leg = int(np.searchsorted(leg_s0, end, side="right")) - 1
     if end < length and leg < len(leg_s0) - 1:
         leg_end = float(leg_s0[leg + 1])
-        if leg_end > end:
-            out.append((end, z_end, (z[leg + 1] - z_end) / (leg_end - end)))
-        out += [r for r in rows if r[0] >= leg_end]
-    return out
-
-
-__all__ = ["altitude_table"]
+        if leg_end > end:  # on from the climb's top to the next waypoint's altitude
+            top = (end, z_end, (z[leg + 1] - z_end) / (leg_end - end))
+            out = [np.append(col, value) for col, value in zip(out, top, strict=True)]
+        after = rows[0] >= leg_end
+        out = [np.concatenate((col, row[after])) for col, row in zip(out, rows, strict=True)]
+    return out[0], out[1], out[2]

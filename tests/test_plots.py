@@ -43,3 +43,34 @@ def test_figures_leave_the_callers_matplotlib_backend_alone(tmp_path) -> None:
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "svg"
     assert (tmp_path / "p.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def _line_figure(n: int) -> Figure:
+    fig = Figure(figsize=(2, 2))
+    fig.add_subplot(1, 1, 1).plot(np.arange(n), np.arange(n) ** 2)
+    return fig
+
+
+def test_figures_saved_in_parallel_are_the_figures_saved_in_turn(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    from functools import partial
+
+    import pytest
+
+    from arsim.plots.figure import save_figures
+
+    builders = {f"fig{n}": partial(_line_figure, n + 2) for n in range(5)}
+    (tmp_path / "a").mkdir()
+    (tmp_path / "b").mkdir()
+    one = save_figures(builders, tmp_path / "a", jobs=1)
+    two = save_figures(builders, tmp_path / "b", jobs=2)
+    assert [p.name for p in one] == [p.name for p in two]
+    assert [p.name for p in one[:2]] == ["fig0.png", "fig0.pdf"]
+    for a, b in zip(one, two, strict=True):
+        assert b.exists() and (a.suffix == ".pdf" or a.read_bytes() == b.read_bytes())
+    assert not [p for p in (tmp_path / "b").iterdir() if p.name.startswith(".")]
+
+    def broken() -> Figure:
+        raise ValueError("no data to draw")
+
+    with pytest.raises(ValueError, match="no data to draw"):  # raised here, not in a copy
+        save_figures({**builders, "broken": broken}, tmp_path / "b", jobs=2)

@@ -4,9 +4,11 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
 from dataclasses import replace
+from functools import partial
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Any
 
 import typer
 from rich.console import Console
@@ -79,7 +81,7 @@ def paper(
     from arsim.outputs import check_output_dir, is_paper_output
     from arsim.performance import load_performance
     from arsim.plots import paper as figures
-    from arsim.plots.figure import save
+    from arsim.plots.figure import save_figures
     from arsim.plots.maneuver import maneuver_figure
     from arsim.sim import Batch, write_outputs
 
@@ -135,20 +137,19 @@ def paper(
     atomic_write(out / "savings.csv", lambda fh: everything.to_csv(fh, index=False))
     atomic_write(out / "continuing_flow.csv", lambda fh: continuing.to_csv(fh, index=False))
     written = [out / "savings.csv", out / "continuing_flow.csv"]
-    figs = {
-        "instant_comparison": figures.instant_comparison(example.conventional, example.ars),
-        "time_savings": figures.savings(table, "time_saving", "Time savings"),
-        "fuel_savings": figures.savings(table, "fuel_saving", "Fuel savings"),
-        "approach_3d": figures.approach_3d(example.conventional),
-        "conventional_top": maneuver_figure(example.conventional),
-        "ars_top": maneuver_figure(example.ars),
-        "continuing_flow": figures.continuing_flow(continuing),
+    figs: dict[str, Callable[[], Any]] = {  # the slowest first: they are saved in parallel
+        "instant_comparison": lambda: figures.instant_comparison(example.conventional, example.ars),
+        "conventional_top": lambda: maneuver_figure(example.conventional),
+        "approach_3d": lambda: figures.approach_3d(example.conventional),
+        "ars_top": lambda: maneuver_figure(example.ars),
+        "fuel_savings": lambda: figures.savings(table, "fuel_saving", "Fuel savings"),
+        "time_savings": lambda: figures.savings(table, "time_saving", "Time savings"),
+        "continuing_flow": lambda: figures.continuing_flow(continuing),
     }
     for model, other in others.items():
-        figs[f"time_savings_{model}"] = figures.savings(other, "time_saving", "Time savings")
-        figs[f"fuel_savings_{model}"] = figures.savings(other, "fuel_saving", "Fuel savings")
-    for name, fig in figs.items():
-        written += save(fig, out / name)
+        for col, title in (("time_saving", "Time savings"), ("fuel_saving", "Fuel savings")):
+            figs[f"{col}s_{model}"] = partial(figures.savings, other, col, title)
+    written += save_figures(figs, out, jobs)
     for name, run in (("conventional", example.conventional), ("ars", example.ars)):
         run_dir = out / f"example-{name}"
         write_outputs(run, run_dir)

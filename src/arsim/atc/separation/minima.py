@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, Literal
@@ -161,7 +162,14 @@ def _json_scalar(value: Any) -> Any:
 
 
 def _empty_conflicts() -> pd.DataFrame:
-    """A conflicts table with no rows and the right columns."""
+    """A conflicts table with no rows and the right columns (a copy of one made once: a
+    planner judges many routes without a conflict, and making a frame costs 1-2 ms)."""
+    return _no_conflicts().copy()
+
+
+@functools.cache
+def _no_conflicts() -> pd.DataFrame:
+    """The empty conflicts table that :func:`_empty_conflicts` copies (never handed out)."""
     frame = pd.DataFrame({name: pd.Series(dtype=float) for name in CONFLICT_COLUMNS})
     frame["aircraft_a"] = frame["aircraft_a"].astype(object)
     frame["aircraft_b"] = frame["aircraft_b"].astype(object)

@@ -318,3 +318,38 @@ def test_scalar_lookups_are_the_array_lookups_to_the_bit() -> None:
                      float(st.airspeed))  # fmt: skip (the airspeed: the join's speed in wind)
             assert ref.point_at_distance(float(value)) == array
             assert ref.time_of_distance(float(value)) == float(ref.time_at_distance(value))
+
+
+def test_many_references_sampled_at_once_are_each_sampled_alone_to_the_bit() -> None:
+    """paths.sampled.sample: what state_at gives of each reference, and np.gradient of
+    each row, with rows of other lengths (and one of a single sample) beside it."""
+    from arsim.airspace import load_procedure
+    from arsim.paths.sampled import sample
+    from arsim.wind import Wind
+
+    procedure = load_procedure("lemg-rwy13")
+    approach = procedure.approach_from(procedure.entry.name, include_mapt=True)
+    refs = [
+        ReferenceTrajectory(approach, t0=12.5),
+        ReferenceTrajectory(procedure.conventional_missed_approach(), (0.0, 0.0, 2.3),
+                            start_alt=100.0, start_speed=70.0, t0=300.0),
+        ReferenceTrajectory(approach, t0=40.0, wind=Wind.uniform(12.9, 40.0)),
+        ReferenceTrajectory(approach[3:], t0=-7.25),
+    ]  # fmt: skip
+    times = [
+        np.arange(0.0, 900.0, 2.0) + 3.1,  # from before the start (clamped)
+        np.arange(300.0, 2000.0, 1.0),
+        np.arange(40.0, 5000.0, 7.0),  # past the end (clamped)
+        np.array([10.0]),
+    ]
+    st = sample(refs, times)
+    for n, (ref, t) in enumerate(zip(refs, times, strict=True)):
+        alone = ref.state_at(t)
+        for name in ("distance", "heading", "alt", "alt_rate", "ground_speed", "airspeed", "tas"):
+            assert np.array_equal(st.row(getattr(st, name), n), getattr(alone, name)), name
+        assert np.array_equal(st.row(st.t, n), t)
+        grad = st.row(st.gradient(st.tas, 2.0), n)
+        if t.size > 1:
+            assert np.array_equal(grad, np.gradient(alone.tas, 2.0))
+        else:
+            assert np.array_equal(grad, [0.0])

@@ -15,8 +15,8 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from arsim.paths.pieces import TrajectoryState
 from arsim.paths.reference import ReferenceTrajectory
+from arsim.paths.sampled import sample
 from arsim.performance.climb import max_climb_rate
 from arsim.performance.model import PerformanceModel
 from arsim.units import FPM, G0
@@ -55,66 +55,53 @@ def go_around_climbs(
     """:func:`go_around_climb` of many references of one aircraft, the climb rate of all
     evaluated in one call of the performance model per pass (it is elementwise, so each
     climb is the same to the bit as alone)."""
-    samples = [
-        _sampled(ref, z0, z1) if z1 > z0 else None
-        for ref, z0, z1 in zip(references, start_alts, target_alts, strict=True)
+    climbing = [n for n, (a, b) in enumerate(zip(start_alts, target_alts, strict=True)) if b > a]
+    out: list[tuple[np.ndarray, np.ndarray] | None] = [None] * len(references)
+    if not climbing:
+        return out
+    refs = [references[n] for n in climbing]
+    z0 = np.array([start_alts[n] for n in climbing])
+    z1 = np.array([target_alts[n] for n in climbing])
+    # No go-around climbs for longer than the climb at 1 m/s would take.
+    times = [
+        ref.t0 + np.arange(0.0, min(ref.duration, (top - bottom) / 1.0) + STEP_S, STEP_S)
+        for ref, bottom, top in zip(refs, z0, z1, strict=True)
     ]
-    flown = [s for s in samples if s is not None]
-    if not flown:
-        return [None] * len(samples)
-    v, v_dot, bank = (np.concatenate(col) for col in zip(*(s[1:4] for s in flown), strict=True))
-    bounds = np.cumsum([0, *(s[1].size for s in flown)])
-    z0 = np.array([z for z, s in zip(start_alts, samples, strict=True) if s is not None])
-    z1 = np.array([z for z, s in zip(target_alts, samples, strict=True) if s is not None])
-    parts = range(len(flown))
-    alt = np.repeat(z0, np.diff(bounds))
-    climbed: list[np.ndarray] = []
+    st = sample(refs, times)
+    v = np.maximum(st.airspeed, 1.0)  # TAS (the ground speed in still air)
+    v_dot = st.gradient(v, STEP_S)
+    turn = st.gradient(np.unwrap(st.heading, axis=1), STEP_S)
+    bank = np.arctan(v * np.abs(turn) / G0)
+    alt = np.repeat(z0[:, None], v.shape[1], axis=1)
+    climbed = alt
     for _ in range(3):  # the rate depends weakly on altitude: a few fixed-point passes
         rate = np.clip(
             max_climb_rate(performance, v, v_dot, alt, mass_kg, bank, delta_temp_k), 0.0, max_vs
         )
-        climbed = [_integrated(rate[bounds[n] : bounds[n + 1]]) for n in parts]
-        alt = np.concatenate([np.minimum(z0[n] + climbed[n], z1[n]) for n in parts])
-    tops = iter(
-        _top(flown[n][0], alt[bounds[n] : bounds[n + 1]], climbed[n], z0[n], z1[n]) for n in parts
-    )
-    return [None if s is None else next(tops) for s in samples]
-
-
-Sample = tuple[TrajectoryState, np.ndarray, np.ndarray, np.ndarray]
-
-
-def _sampled(reference: ReferenceTrajectory, start_alt: float, target_alt: float) -> Sample:
-    """The reference every ``STEP_S`` over the longest the climb can take: its state, TAS
-    (m/s), TAS rate (m/s^2) and bank atan(V psi_dot / g0) (rad)."""
-    # No go-around climbs for longer than the climb at 1 m/s would take.
-    horizon = min(reference.duration, (target_alt - start_alt) / 1.0) + STEP_S
-    t = reference.t0 + np.arange(0.0, horizon, STEP_S)
-    st = reference.state_at(t)
-    v = np.maximum(st.airspeed, 1.0)  # TAS (the ground speed in still air)
-    v_dot = np.gradient(v, STEP_S) if v.size > 1 else np.zeros_like(v)
-    turn = np.gradient(np.unwrap(st.heading), STEP_S) if v.size > 1 else np.zeros_like(v)
-    return st, v, v_dot, np.arctan(v * np.abs(turn) / G0)
-
-
-def _integrated(rate: np.ndarray) -> np.ndarray:
-    """Height climbed at each sample, m: the trapezoidal integral of ``rate`` (m/s)."""
-    return np.concatenate(([0.0], np.cumsum(0.5 * (rate[1:] + rate[:-1]) * STEP_S)))
+        # trapezoidal, summed along each row in turn (as np.cumsum of the row alone)
+        steps = 0.5 * (rate[:, 1:] + rate[:, :-1]) * STEP_S
+        climbed = np.cumsum(np.concatenate((np.zeros((v.shape[0], 1)), steps), axis=1), axis=1)
+        alt = np.minimum(z0[:, None] + climbed, z1[:, None])
+    for row, n in enumerate(climbing):
+        out[n] = _top(
+            st.row(st.distance, row), st.row(alt, row), st.row(climbed, row), z0[row], z1[row]
+        )
+    return out
 
 
 def _top(
-    st: TrajectoryState, alt: np.ndarray, climbed: np.ndarray, start_alt: float, target_alt: float
+    distance: np.ndarray, alt: np.ndarray, climbed: np.ndarray, start_alt: float, target_alt: float
 ) -> tuple[np.ndarray, np.ndarray]:
     """The climb's (distances, altitudes), cut where it crosses ``target_alt``."""
     reached = np.flatnonzero(alt >= target_alt)
     if reached.size == 0:
-        return np.asarray(st.distance), alt
+        return distance.copy(), alt.copy()
     k = int(reached[0])
     # The distance where the target is crossed, between the last two samples.
     below = alt[k - 1] if k > 0 else start_alt
     frac = (target_alt - below) / max(start_alt + climbed[k] - below, 1e-9)
-    s_top = float(st.distance[k - 1] + frac * (st.distance[k] - st.distance[k - 1])) if k else 0.0
-    s = np.append(st.distance[:k], s_top)
+    s_top = float(distance[k - 1] + frac * (distance[k] - distance[k - 1])) if k else 0.0
+    s = np.append(distance[:k], s_top)
     z = np.append(alt[:k], target_alt)
     keep = np.concatenate(([True], np.diff(s) > 1e-6))
     return s[keep], z[keep]
@@ -140,7 +127,10 @@ def with_go_arounds(
 ) -> list[ReferenceTrajectory]:
     """:func:`with_go_around` of many references of one aircraft (their climbs computed
     together by :func:`go_around_climbs`)."""
-    start_alts = [float(ref.state_at(ref.t0).alt) for ref in references]
+    if not references:
+        return []
+    at_start = sample(references, [np.array([ref.t0]) for ref in references])
+    start_alts = [float(z) for z in at_start.alt[:, 0]]
     climbs = go_around_climbs(
         references, performance, mass_kg, delta_temp_k, start_alts, target_alts
     )

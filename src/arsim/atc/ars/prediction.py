@@ -18,6 +18,7 @@ from arsim.atc.decision import Infeasible
 from arsim.atc.missed_approach import MissedApproachContext
 from arsim.atc.separation import SeparationMinima, check_separation_arrays, pairwise_distances
 from arsim.paths import ReferenceTrajectory
+from arsim.paths.sampled import sample
 from arsim.units import G0, NM
 
 HISTORY_S = 600
@@ -120,30 +121,18 @@ def predicted_fuels(
         return [math.nan] * len(refs)
     if not refs:
         return []
-    samples = [_fuel_sample(ctx, ref, until) for ref, until in zip(refs, until_s, strict=True)]
-    tas, tas_rate, gamma, alt, alt_rate, bank = (
-        np.concatenate(col) for col in zip(*(s[1:] for s in samples), strict=True)
-    )
-    thrust = perf.thrust(tas, tas_rate, gamma, alt, alt_rate, ctx.mass_kg, bank, ctx.delta_temp_k)
-    flows = perf.fuel_flow(tas, alt, alt_rate, thrust)
-    bounds = np.cumsum([0, *(s[0].size for s in samples)])
-    out = []
-    for (t, *_), lo, hi in zip(samples, bounds[:-1], bounds[1:], strict=True):
-        flow = flows[lo:hi]
-        out.append(float(np.sum(0.5 * (flow[1:] + flow[:-1]) * np.diff(t))))
-    return out
-
-
-def _fuel_sample(
-    ctx: MissedApproachContext, ref: ReferenceTrajectory, until_s: float
-) -> tuple[np.ndarray, ...]:
-    """Sample times (s), then TAS (m/s), its rate (m/s^2), path angle (rad), altitude (m),
-    its rate (m/s) and bank (rad) of the reference every ``FUEL_STEP_S`` to ``until_s``."""
-    t = np.arange(ctx.t, until_s + FUEL_STEP_S, FUEL_STEP_S)
-    st = ref.state_at(t)
-    tas = st.tas
-    tas_rate = np.gradient(tas, FUEL_STEP_S)
-    turn_rate = np.gradient(np.unwrap(st.heading), FUEL_STEP_S)
+    times = [np.arange(ctx.t, until + FUEL_STEP_S, FUEL_STEP_S) for until in until_s]
+    st = sample(refs, times)
+    tas_rate = st.gradient(st.tas, FUEL_STEP_S)
+    turn_rate = st.gradient(np.unwrap(st.heading, axis=1), FUEL_STEP_S)
     bank = np.arctan(st.ground_speed * np.abs(turn_rate) / G0)
     gamma = np.arctan2(st.alt_rate, st.airspeed)  # through the air (ground speed in still air)
-    return t, tas, tas_rate, gamma, st.alt, st.alt_rate, bank
+    thrust = perf.thrust(
+        st.tas, tas_rate, gamma, st.alt, st.alt_rate, ctx.mass_kg, bank, ctx.delta_temp_k
+    )
+    flows = perf.fuel_flow(st.tas, st.alt, st.alt_rate, thrust)
+    out = []
+    for n, t in enumerate(times):
+        flow = st.row(flows, n)
+        out.append(float(np.sum(0.5 * (flow[1:] + flow[:-1]) * np.diff(t))))
+    return out

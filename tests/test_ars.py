@@ -145,7 +145,9 @@ def test_climbs_and_fuel_of_all_candidates_together_are_each_alone_to_the_bit() 
     system = ars(4)
     gap = system.find_gaps(ctx)[0]
     timed = _timed(system, ctx, gap)[:9]
-    refs = [system._reference(ctx, gap, t) for t in timed]
+    from arsim.atc.ars.candidates import reference
+
+    refs = [reference(ctx, gap.ghost, t, system.settings) for t in timed]
     z0 = [ctx.alt] * len(refs)
     z1 = [t.waypoints[0].z for t in timed]
     z1[1] = ctx.alt - 1.0  # one already there: None, and no gap left in the others

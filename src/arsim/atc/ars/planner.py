@@ -12,7 +12,9 @@ their reference, and the cheapest whose prediction keeps separation is cleared; 
 many others met the slot, and how many cheaper ones were refused for a predicted
 conflict, are recorded. Timing uses the reference's own legs and speed rule in scalar
 arithmetic (:func:`~arsim.paths.reference.plan_legs`, ``schedule_duration``), so the
-cleared reference arrives when the search said.
+cleared reference arrives when the search said. The candidates' whole references, their
+go-around climbs and their fuel are then evaluated together
+(:mod:`~arsim.atc.ars.candidates`).
 """
 
 from __future__ import annotations
@@ -26,9 +28,10 @@ from scipy.optimize import brentq
 
 from arsim.airspace import Waypoint
 from arsim.atc.ars import gaps as gap_search
+from arsim.atc.ars.candidates import Timed, built
 from arsim.atc.ars.gaps import Gap
 from arsim.atc.ars.maneuver import JoinPoint, Maneuver, Start, family
-from arsim.atc.ars.prediction import predicted_fuels, predicted_separation
+from arsim.atc.ars.prediction import predicted_separation
 from arsim.atc.ars.settings import ArsSettings
 from arsim.atc.ars.trail import TrailMetric
 from arsim.atc.decision import Infeasible, binding
@@ -39,16 +42,12 @@ from arsim.atc.missed_approach import (
 )
 from arsim.paths import ReferenceTrajectory
 from arsim.paths.dubins import DubinsPath
-from arsim.paths.go_around import with_go_arounds
 from arsim.paths.schedule import DEFAULT_MAX_ACCEL, plan_legs, schedule_duration
 from arsim.paths.wind_timing import schedule_duration_in_wind
 from arsim.units import KT
 
 SPEED_LIMIT_MPS = 250.0 * KT
 """ICAO speed limit below FL100 (and Spain's), m/s."""
-
-JOIN_SPEED_TOLERANCE_MPS = 0.5
-"""A maneuver must reach its join at the approach speed there, to this, m/s."""
 
 FIT_GRID = 16
 """Points on which the farthest join of a shape that does not reach the in-trail fix is
@@ -78,15 +77,6 @@ class Plan:
     @property
     def join_fix(self) -> str:
         return self.waypoints[-1].name
-
-
-@dataclass(frozen=True)
-class _Timed:
-    maneuver: Maneuver
-    s3: float
-    waypoints: tuple[Waypoint, ...]
-    legs: tuple[DubinsPath, ...] | None = None
-    """The Dubins legs to ``waypoints`` the timing flew (None: not kept)."""
 
 
 class AircraftReinjectionSystem:
@@ -160,7 +150,7 @@ class AircraftReinjectionSystem:
             )  # fmt: skip
         start = Start(*ctx.pose, ctx.alt, ctx.speed)
         findings: list[Infeasible] = []
-        timed: list[_Timed] = []
+        timed: list[Timed] = []
         for m in maneuvers:
             outcome = self._time(ctx, m, approach, start, s_near, s_far)
             if isinstance(outcome, Infeasible):
@@ -235,7 +225,7 @@ class AircraftReinjectionSystem:
         start: Start,
         s_near: float,
         s_far: float,
-    ) -> _Timed | Infeasible | None:
+    ) -> Timed | Infeasible | None:
         """Where ``m`` meets the ghost, or why it cannot (None: it fits nowhere)."""
         track = ctx.procedure.runway.track
         bank = math.radians(self.settings.bank_deg)
@@ -313,52 +303,13 @@ class AircraftReinjectionSystem:
         if wps is None:
             return None
         legs = flown.get(wps)  # the root is a point brentq evaluated: its legs are known
-        return _Timed(m, s3, wps, None if legs is None else tuple(legs))
+        return Timed(m, s3, wps, None if legs is None else tuple(legs))
 
     def _build(
-        self, ctx: MissedApproachContext, gap: Gap, timed: list[_Timed]
-    ) -> list[tuple[_Timed, float, ReferenceTrajectory]]:
-        """Each timed maneuver's whole reference (to the threshold) and its predicted fuel,
-        in the order given; without those whose reference reaches the join faster than the
-        approach speed there. The go-around climbs and the fuel of all are evaluated
-        together (:func:`~arsim.paths.go_around.with_go_arounds`, ``predicted_fuels``)."""
-        refs = [self._reference(ctx, gap, t) for t in timed]
-        if self.settings.go_around == "performance" and ctx.performance is not None:
-            refs = with_go_arounds(
-                refs, ctx.performance, ctx.mass_kg, ctx.delta_temp_k,
-                [t.waypoints[0].z for t in timed],
-            )  # fmt: skip
-        kept = [(t, ref) for t, ref in zip(timed, refs, strict=True) if _joins_at_speed(t, ref)]
-        fuels = predicted_fuels(
-            ctx, [ref for _, ref in kept], [ref.eta(ctx.procedure.mapt.name) for _, ref in kept]
-        )
-        return [(t, fuel, ref) for (t, ref), fuel in zip(kept, fuels, strict=True)]
-
-    def _reference(self, ctx: MissedApproachContext, gap: Gap, t: _Timed) -> ReferenceTrajectory:
-        """The maneuver's reference through its waypoints and on along the approach."""
-        approach = gap.ghost
-        rest = [
-            wp
-            for wp, s in zip(approach.waypoints, approach.waypoint_distances, strict=True)
-            if s > t.s3 + 1.0
-        ]
-        bank = math.radians(self.settings.bank_deg)
-        legs = None
-        if t.legs is not None:  # the legs the timing flew, then on along the approach
-            join = t.waypoints[-1]
-            heading = join.course if math.isfinite(join.course) else t.legs[-1].end[2]
-            legs = [*t.legs, *plan_legs(rest, (join.x, join.y, heading), join.speed, bank)]
-        return ReferenceTrajectory(
-            [*t.waypoints, *rest],
-            ctx.pose,
-            start_alt=ctx.alt,
-            start_speed=ctx.speed,
-            t0=ctx.t,
-            bank=bank,
-            arrive_at_speed=(t.waypoints[-1].name,),
-            wind=ctx.wind,
-            _legs=legs,
-        )
+        self, ctx: MissedApproachContext, gap: Gap, timed: list[Timed]
+    ) -> list[tuple[Timed, float, ReferenceTrajectory]]:
+        """:func:`~arsim.atc.ars.candidates.built` with these settings."""
+        return built(ctx, gap.ghost, timed, self.settings)
 
     def _clearance(self, ctx: MissedApproachContext, plan: Plan) -> Clearance:
         join = plan.waypoints[-1]
@@ -399,12 +350,6 @@ class AircraftReinjectionSystem:
             phase="reinjection",
             join_fix=plan.join_fix,
         )
-
-
-def _joins_at_speed(t: _Timed, ref: ReferenceTrajectory) -> bool:
-    """Whether the reference reaches the join no faster than the approach speed there."""
-    at_join = float(ref.state_at_distance(ref.waypoint_distances[len(t.waypoints) - 1]).airspeed)
-    return not at_join > t.waypoints[-1].speed + JOIN_SPEED_TOLERANCE_MPS
 
 
 def _remaining(ctx: MissedApproachContext) -> float:

@@ -79,7 +79,7 @@ def sample(references: Sequence[ReferenceTrajectory], times: Sequence[FloatArray
         [np.searchsorted(p.tau0, row, side="right") - 1 for p, row in zip(pieces, tau, strict=True)]
     )
     first = np.concatenate(([0], np.cumsum(n_pieces)[:-1]))[:, None]  # of each table, end to end
-    k = np.clip(k, 0, n_pieces[:, None] - 1) + first
+    k = np.minimum(np.maximum(k, 0), n_pieces[:, None] - 1) + first
 
     def at(name: str) -> FloatArray:
         return np.concatenate([getattr(p, name) for p in pieces])[k]

@@ -73,7 +73,7 @@ def chain_end(start: Pose, lengths: Sequence[float], curvatures: Sequence[float]
 def locate(starts: FloatArray, values: ArrayLike) -> IntArray:
     """Index of the piece holding each value: the last start <= value (first piece below it)."""
     index = np.searchsorted(starts, values, side="right") - 1
-    return np.clip(index, 0, len(starts) - 1)
+    return np.minimum(np.maximum(index, 0), len(starts) - 1)  # np.clip: the same, slower
 
 
 class SegmentTable(NamedTuple):

@@ -234,8 +234,9 @@ class AircraftReinjectionSystem:
             return m.waypoints(start, JoinPoint(s, *approach.point_at_distance(s)), track)
 
         prefix: dict[tuple[float, ...], list[Any]] = {}
-        flown: dict[tuple[Waypoint, ...], list[DubinsPath]] = {}
-        """The legs of each route timed, for the reference built on the one chosen."""
+        flown: dict[float, tuple[tuple[Waypoint, ...], list[DubinsPath]]] = {}
+        """The route and its legs at each join distance timed, for the reference built on
+        the one chosen (by distance: a route is a function of it, and cheaper to hash)."""
 
         def late(s: float, wps: tuple[Waypoint, ...]) -> float:
             # The climb-out and crosswind do not move with the join: plan them once.
@@ -245,7 +246,7 @@ class AircraftReinjectionSystem:
                 prefix.clear()
                 prefix[key] = plan_legs(wps[:2], ctx.pose, start.speed, bank)
             legs = prefix[key] + plan_legs(wps[2:], (w2.x, w2.y, w2.course), w2.speed, bank)
-            flown[wps] = legs
+            flown[s] = (wps, legs)
             late_flags = [False] * (len(wps) - 1) + [True]
             if ctx.wind is not None and ctx.wind.is_uniform:  # the wind triangle, in floats
                 duration = schedule_duration_in_wind(
@@ -299,11 +300,11 @@ class AircraftReinjectionSystem:
             return math.nan if wps is None else late(s, wps)
 
         s3 = float(brentq(mismatch, s_far, s_near, xtol=0.5))
-        wps = route(s3)
-        if wps is None:
-            return None
-        legs = flown.get(wps)  # the root is a point brentq evaluated: its legs are known
-        return Timed(m, s3, wps, None if legs is None else tuple(legs))
+        if s3 in flown:  # the root is a point brentq evaluated: its route and legs are known
+            wps, legs = flown[s3]
+            return Timed(m, s3, wps, tuple(legs))
+        at_root = route(s3)
+        return None if at_root is None else Timed(m, s3, at_root)
 
     def _build(
         self, ctx: MissedApproachContext, gap: Gap, timed: list[Timed]

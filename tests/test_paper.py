@@ -180,3 +180,20 @@ def test_both_performance_models_side_by_side(tmp_path: Path) -> None:
     assert "## Performance models side by side" in report
     assert "| openap |" in report and "OpenAP" not in report.split("## Setup")[0]
     assert (out / "fuel_savings_openap.png").is_file()
+
+
+def test_extra_runs_fly_in_the_continuing_flow_s_batch_as_alone() -> None:
+    """arsim paper flies the worked example with the other go-around in the continuing
+    flow's batch: its results, and the continuing table, are those of separate runs."""
+    from arsim.experiments.continuing import ContinuingFlow, run_continuing, run_continuing_with
+    from arsim.experiments.paper import EXAMPLE
+
+    flow = ContinuingFlow(spacings=(150.0,), horizon_s=900.0)
+    study = PaperStudy(go_around="linear")
+    extra = [study.simulation(*EXAMPLE, m) for m in ("conventional", "ars")]
+    table, flown = run_continuing_with(flow, jobs=1, extra=extra)
+    alone = [study.simulation(*EXAMPLE, m).run() for m in ("conventional", "ars")]
+    pd.testing.assert_frame_equal(table, run_continuing(flow, jobs=1))
+    for a, b in zip(flown, alone, strict=True):
+        assert summarize(a) == summarize(b)
+        pd.testing.assert_frame_equal(a.records.to_frame(), b.records.to_frame())

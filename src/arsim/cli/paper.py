@@ -25,6 +25,7 @@ MAX_SPACINGS = 50
 MAX_PAPER_K = 50
 """Largest --max-aircraft-to-gap (the paper's study stops at 8)."""
 PAPER_FILES = ("savings.csv", "continuing_flow.csv", "report.md")
+PROCEDURES = ("conventional", "ars")
 
 
 def _spacings(text: str) -> tuple[float, ...]:
@@ -75,7 +76,7 @@ def paper(
     """Conventional against ARS at Málaga RWY 13 for every Ts and k: table, figures, report."""
     import pandas as pd
 
-    from arsim.experiments.continuing import ContinuingFlow, run_continuing
+    from arsim.experiments.continuing import ContinuingFlow, run_continuing_with
     from arsim.experiments.paper import EXAMPLE, Example, PaperStudy, run_study
     from arsim.experiments.report import claims, report
     from arsim.outputs import check_output_dir, is_paper_output
@@ -83,7 +84,7 @@ def paper(
     from arsim.plots import paper as figures
     from arsim.plots.figure import save_figures
     from arsim.plots.maneuver import maneuver_figure
-    from arsim.sim import Batch, write_outputs
+    from arsim.sim import write_outputs
 
     ts = _spacings(spacings)
     options.check_go_around(go_around)
@@ -119,16 +120,16 @@ def paper(
     flip = "linear" if go_around == "performance" else "performance"
     flipped = replace(study, go_around=flip)
     shared = load_performance(flipped.performance, flipped.aircraft, flipped.bada_dir)
-    other_example = Example(*Batch(
-        [flipped.simulation(*EXAMPLE, m, performance=shared) for m in ("conventional", "ars")]
-    ).run())  # fmt: skip
-    continuing = run_continuing(
+    other_sims = [flipped.simulation(*EXAMPLE, m, performance=shared) for m in PROCEDURES]
+    continuing, other_runs = run_continuing_with(
         ContinuingFlow(
             spacings=ts, aircraft=aircraft, performance=models[0],
             bada_dir=bada_dir if models[0] == "bada3" else None, go_around=go_around,
         ),
         jobs=jobs,
+        extra=other_sims,  # the worked example with the other go-around: in the same batch
     )  # fmt: skip
+    other_example = Example(*other_runs)
     wall = time.perf_counter() - start
     others = {m: results[m][1] for m in models[1:]}
 

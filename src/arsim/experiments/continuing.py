@@ -10,6 +10,7 @@ delay and fuel counted), and ARS into the first usable gap.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from concurrent.futures import ProcessPoolExecutor
 from contextlib import nullcontext
 from dataclasses import dataclass
@@ -19,7 +20,7 @@ import pandas as pd
 
 from arsim.airspace import load_procedure
 from arsim.performance import load_performance
-from arsim.sim import Batch, Scenario, Simulation, summarize
+from arsim.sim import Batch, Scenario, Simulation, SimulationResult, summarize
 
 RUNS = (("conventional", "gap"), ("conventional", "priority"), ("ars", "gap"))
 COLUMNS = [
@@ -58,27 +59,52 @@ class ContinuingFlow:
         )  # fmt: skip
 
 
-def _summaries(study: ContinuingFlow, keys: list[tuple[float, str, str]]) -> list[dict[str, Any]]:
-    """The summaries of the runs ``keys`` (Ts, policy, resequence), flown as one batch."""
+def _simulations(study: ContinuingFlow, keys: list[tuple[float, str, str]]) -> list[Simulation]:
+    """The runs ``keys`` (Ts, policy, resequence), sharing one model and procedure."""
     performance = load_performance(study.performance, study.aircraft, study.bada_dir)
     procedure = load_procedure(study.procedure)
-    sims = [
+    return [
         Simulation(study.scenario(ts, ma, rs), performance=performance, procedure=procedure,
                    record="separation")  # what the summary judges separation by
         for ts, ma, rs in keys
-    ]
-    return [summarize(res) for res in Batch(sims).run()]
+    ]  # fmt: skip
+
+
+def _summaries(study: ContinuingFlow, keys: list[tuple[float, str, str]]) -> list[dict[str, Any]]:
+    """The summaries of the runs ``keys`` (Ts, policy, resequence), flown as one batch."""
+    return [summarize(res) for res in Batch(_simulations(study, keys)).run()]
+
+
+def _shared(sim: Simulation) -> tuple[Any, ...]:
+    """What the simulations of one :class:`~arsim.sim.Batch` must share."""
+    return (sim.scenario.dt_s, sim.scenario.constant_mass, sim.limits)
 
 
 def run_continuing(study: ContinuingFlow, jobs: int = 1) -> pd.DataFrame:
     """One row per Ts (``COLUMNS``); the runs dealt into ``jobs`` batches, one per process."""
+    return run_continuing_with(study, jobs)[0]
+
+
+def run_continuing_with(
+    study: ContinuingFlow, jobs: int = 1, extra: Sequence[Simulation] = ()
+) -> tuple[pd.DataFrame, list[SimulationResult]]:
+    """:func:`run_continuing`, and the results of the ``extra`` simulations, flown in this
+    process's batch: they share its steps (a scenario flies the same in any batch), so
+    they cost little more than their own aircraft, where alone each step costs them all
+    of numpy's per-call overhead."""
     keys = [(ts, ma, rs) for ts in study.spacings for ma, rs in RUNS]
     shares = [keys[i::jobs] for i in range(max(jobs, 1))]
     away = [share for share in shares[1:] if share]
     summaries: dict[tuple[float, str, str], dict[str, Any]] = {}
     with ProcessPoolExecutor(max_workers=len(away)) if away else nullcontext() as pool:
         futures = [pool.submit(_summaries, study, share) for share in away] if pool else []
-        summaries.update(zip(shares[0], _summaries(study, shares[0]), strict=True))
+        sims = _simulations(study, shares[0])
+        if all(_shared(sims[0]) == _shared(sim) for sim in extra):
+            here = Batch([*sims, *extra]).run()
+        else:  # another step, mass rule or flight limits than a batch allows: on their own
+            here = Batch(sims).run() + Batch(list(extra)).run()
+        mine = here[: len(sims)]
+        summaries.update(zip(shares[0], (summarize(res) for res in mine), strict=True))
         for future, share in zip(futures, away, strict=True):
             summaries.update(zip(share, future.result(), strict=True))
     out = summaries
@@ -101,7 +127,7 @@ def run_continuing(study: ContinuingFlow, jobs: int = 1) -> pd.DataFrame:
             "fuel_saving_vs_gap": 1.0 - ars_fuel / gap["mapt_to_mapt_fuel_kg"],
             "fuel_saving_vs_priority": 1.0 - ars_fuel / prio_cost,
         })  # fmt: skip
-    return pd.DataFrame(rows, columns=COLUMNS)
+    return pd.DataFrame(rows, columns=COLUMNS), here[len(shares[0]) :]
 
 
 def markdown(table: pd.DataFrame) -> list[str]:

@@ -353,3 +353,15 @@ def test_many_references_sampled_at_once_are_each_sampled_alone_to_the_bit() -> 
             assert np.array_equal(grad, np.gradient(alone.tas, 2.0))
         else:
             assert np.array_equal(grad, [0.0])
+
+
+def test_sample_groups_keep_every_array_under_the_budget() -> None:
+    from arsim.paths.sampled import groups
+
+    sizes = [900] * 30 + [5, 20000, 3, 700]
+    runs = groups(sizes, budget=12_000)
+    assert [i for run in runs for i in range(len(sizes))[run]] == list(range(len(sizes)))
+    for run in runs:
+        rows = sizes[run]
+        assert len(rows) == 1 or len(rows) * max(2, *rows) <= 12_000
+    assert groups([]) == [] and groups([1]) == [slice(0, 1)]

@@ -16,7 +16,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from arsim.paths.reference import ReferenceTrajectory
-from arsim.paths.sampled import sample
+from arsim.paths.sampled import groups, sample
 from arsim.performance.climb import max_climb_rate
 from arsim.performance.model import PerformanceModel
 from arsim.units import FPM, G0
@@ -57,16 +57,37 @@ def go_around_climbs(
     climb is the same to the bit as alone)."""
     climbing = [n for n, (a, b) in enumerate(zip(start_alts, target_alts, strict=True)) if b > a]
     out: list[tuple[np.ndarray, np.ndarray] | None] = [None] * len(references)
-    if not climbing:
-        return out
-    refs = [references[n] for n in climbing]
-    z0 = np.array([start_alts[n] for n in climbing])
-    z1 = np.array([target_alts[n] for n in climbing])
-    # No go-around climbs for longer than the climb at 1 m/s would take.
-    times = [
-        ref.t0 + np.arange(0.0, min(ref.duration, (top - bottom) / 1.0) + STEP_S, STEP_S)
-        for ref, bottom, top in zip(refs, z0, z1, strict=True)
-    ]
+    times = {n: _times(references[n], start_alts[n], target_alts[n]) for n in climbing}
+    for group in groups([times[n].size for n in climbing]):
+        rows = climbing[group]
+        tops = _climbs(
+            [references[n] for n in rows], [times[n] for n in rows], performance, mass_kg,
+            delta_temp_k, np.array([start_alts[n] for n in rows]),
+            np.array([target_alts[n] for n in rows]), max_vs,
+        )  # fmt: skip
+        for n, top in zip(rows, tops, strict=True):
+            out[n] = top
+    return out
+
+
+def _times(reference: ReferenceTrajectory, start_alt: float, target_alt: float) -> np.ndarray:
+    """The climb's sample times, s: every ``STEP_S`` from the reference's start for as long
+    as the climb can take (no go-around climbs longer than a climb at 1 m/s would)."""
+    horizon = min(reference.duration, (target_alt - start_alt) / 1.0) + STEP_S
+    return reference.t0 + np.arange(0.0, horizon, STEP_S)
+
+
+def _climbs(
+    refs: list[ReferenceTrajectory],
+    times: list[np.ndarray],
+    performance: PerformanceModel,
+    mass_kg: float,
+    delta_temp_k: float,
+    z0: np.ndarray,
+    z1: np.ndarray,
+    max_vs: float,
+) -> list[tuple[np.ndarray, np.ndarray]]:
+    """The climbs of ``refs`` sampled at ``times``, from ``z0`` to ``z1`` (m), one row each."""
     st = sample(refs, times)
     v = np.maximum(st.airspeed, 1.0)  # TAS (the ground speed in still air)
     v_dot = st.gradient(v, STEP_S)
@@ -82,11 +103,10 @@ def go_around_climbs(
         steps = 0.5 * (rate[:, 1:] + rate[:, :-1]) * STEP_S
         climbed = np.cumsum(np.concatenate((np.zeros((v.shape[0], 1)), steps), axis=1), axis=1)
         alt = np.minimum(z0[:, None] + climbed, z1[:, None])
-    for row, n in enumerate(climbing):
-        out[n] = _top(
-            st.row(st.distance, row), st.row(alt, row), st.row(climbed, row), z0[row], z1[row]
-        )
-    return out
+    return [
+        _top(st.row(st.distance, n), st.row(alt, n), st.row(climbed, n), z0[n], z1[n])
+        for n in range(len(refs))
+    ]
 
 
 def _top(

@@ -23,6 +23,29 @@ if TYPE_CHECKING:
     from arsim.paths.reference import ReferenceTrajectory
 
 
+MAX_ELEMENTS = 12_000
+"""Most elements of one of :func:`sample`'s arrays that callers should ask for (use
+:func:`groups`): 96 KiB, under glibc's threshold (128 KiB) above which an array is mapped
+and unmapped at every allocation in a process that sets M_TRIM_THRESHOLD, as Dask's
+workers do (the page faults cost more than the numpy calls saved)."""
+
+
+def groups(sizes: Sequence[int], budget: int = MAX_ELEMENTS) -> list[slice]:
+    """Consecutive runs of rows of ``sizes`` samples whose padded arrays (rows x the longest
+    row, at least 2 wide) hold at most ``budget`` elements; one row alone when it has more."""
+    out: list[slice] = []
+    start, widest = 0, 2
+    for n, size in enumerate(sizes):
+        widest_with = max(widest, size)
+        if n > start and (n + 1 - start) * widest_with > budget:
+            out.append(slice(start, n))
+            start, widest_with = n, max(2, size)
+        widest = widest_with
+    if start < len(sizes):
+        out.append(slice(start, len(sizes)))
+    return out
+
+
 @dataclass(frozen=True)
 class Samples:
     """States of many references, (references, samples) arrays; ``size[n]`` samples of row
@@ -109,4 +132,4 @@ def sample(references: Sequence[ReferenceTrajectory], times: Sequence[FloatArray
     )
 
 
-__all__ = ["Samples", "sample"]
+__all__ = ["MAX_ELEMENTS", "Samples", "groups", "sample"]

@@ -18,7 +18,8 @@ from arsim.atc.decision import Infeasible
 from arsim.atc.missed_approach import MissedApproachContext
 from arsim.atc.separation import SeparationMinima, check_separation_arrays, pairwise_distances
 from arsim.paths import ReferenceTrajectory
-from arsim.paths.sampled import sample
+from arsim.paths.sampled import groups, sample
+from arsim.performance import PerformanceModel
 from arsim.units import G0, NM
 
 HISTORY_S = 600
@@ -122,6 +123,19 @@ def predicted_fuels(
     if not refs:
         return []
     times = [np.arange(ctx.t, until + FUEL_STEP_S, FUEL_STEP_S) for until in until_s]
+    out: list[float] = []
+    for group in groups([t.size for t in times]):
+        out += _fuels(ctx, perf, refs[group], times[group])
+    return out
+
+
+def _fuels(
+    ctx: MissedApproachContext,
+    perf: PerformanceModel,
+    refs: Sequence[ReferenceTrajectory],
+    times: list[np.ndarray],
+) -> list[float]:
+    """The fuel (kg) of each reference over its sample times (s), one row each."""
     st = sample(refs, times)
     tas_rate = st.gradient(st.tas, FUEL_STEP_S)
     turn_rate = st.gradient(np.unwrap(st.heading, axis=1), FUEL_STEP_S)

@@ -4,9 +4,11 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
 from dataclasses import replace
+from functools import partial
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Any
 
 import typer
 from rich.console import Console
@@ -23,6 +25,7 @@ MAX_SPACINGS = 50
 MAX_PAPER_K = 50
 """Largest --max-aircraft-to-gap (the paper's study stops at 8)."""
 PAPER_FILES = ("savings.csv", "continuing_flow.csv", "report.md")
+PROCEDURES = ("conventional", "ars")
 
 
 def _spacings(text: str) -> tuple[float, ...]:
@@ -73,15 +76,15 @@ def paper(
     """Conventional against ARS at Málaga RWY 13 for every Ts and k: table, figures, report."""
     import pandas as pd
 
-    from arsim.experiments.continuing import ContinuingFlow, run_continuing
+    from arsim.experiments.continuing import ContinuingFlow, run_continuing_with
     from arsim.experiments.paper import EXAMPLE, Example, PaperStudy, run_study
     from arsim.experiments.report import claims, report
     from arsim.outputs import check_output_dir, is_paper_output
     from arsim.performance import load_performance
     from arsim.plots import paper as figures
-    from arsim.plots.figure import save
+    from arsim.plots.figure import save_figures
     from arsim.plots.maneuver import maneuver_figure
-    from arsim.sim import Batch, write_outputs
+    from arsim.sim import write_outputs
 
     ts = _spacings(spacings)
     options.check_go_around(go_around)
@@ -114,15 +117,15 @@ def paper(
     flip = "linear" if go_around == "performance" else "performance"
     flipped = replace(study, go_around=flip)
     shared = flipped.model()
-    other_example = Example(*Batch(
-        [flipped.simulation(*EXAMPLE, m, performance=shared) for m in ("conventional", "ars")]
-    ).run())  # fmt: skip
-    continuing = run_continuing(
+    other_sims = [flipped.simulation(*EXAMPLE, m, performance=shared) for m in PROCEDURES]
+    continuing, other_runs = run_continuing_with(
         ContinuingFlow(
             spacings=ts, aircraft=aircraft, performance=models[0], go_around=go_around,
         ),
         jobs=jobs,
+        extra=other_sims,  # the worked example with the other go-around: in the same batch
     )  # fmt: skip
+    other_example = Example(*other_runs)
     wall = time.perf_counter() - start
     others = {m.model: results[m.model][1] for m in models[1:]}
 
@@ -131,20 +134,19 @@ def paper(
     atomic_write(out / "savings.csv", lambda fh: everything.to_csv(fh, index=False))
     atomic_write(out / "continuing_flow.csv", lambda fh: continuing.to_csv(fh, index=False))
     written = [out / "savings.csv", out / "continuing_flow.csv"]
-    figs = {
-        "instant_comparison": figures.instant_comparison(example.conventional, example.ars),
-        "time_savings": figures.savings(table, "time_saving", "Time savings"),
-        "fuel_savings": figures.savings(table, "fuel_saving", "Fuel savings"),
-        "approach_3d": figures.approach_3d(example.conventional),
-        "conventional_top": maneuver_figure(example.conventional),
-        "ars_top": maneuver_figure(example.ars),
-        "continuing_flow": figures.continuing_flow(continuing),
+    figs: dict[str, Callable[[], Any]] = {  # the slowest first: they are saved in parallel
+        "instant_comparison": lambda: figures.instant_comparison(example.conventional, example.ars),
+        "conventional_top": lambda: maneuver_figure(example.conventional),
+        "approach_3d": lambda: figures.approach_3d(example.conventional),
+        "ars_top": lambda: maneuver_figure(example.ars),
+        "fuel_savings": lambda: figures.savings(table, "fuel_saving", "Fuel savings"),
+        "time_savings": lambda: figures.savings(table, "time_saving", "Time savings"),
+        "continuing_flow": lambda: figures.continuing_flow(continuing),
     }
     for name, other in others.items():
-        figs[f"time_savings_{name}"] = figures.savings(other, "time_saving", "Time savings")
-        figs[f"fuel_savings_{name}"] = figures.savings(other, "fuel_saving", "Fuel savings")
-    for name, fig in figs.items():
-        written += save(fig, out / name)
+        for col, title in (("time_saving", "Time savings"), ("fuel_saving", "Fuel savings")):
+            figs[f"{col}s_{name}"] = partial(figures.savings, other, col, title)
+    written += save_figures(figs, out, jobs)
     for name, run in (("conventional", example.conventional), ("ars", example.ars)):
         run_dir = out / f"example-{name}"
         write_outputs(run, run_dir)

@@ -12,7 +12,9 @@ their reference, and the cheapest whose prediction keeps separation is cleared; 
 many others met the slot, and how many cheaper ones were refused for a predicted
 conflict, are recorded. Timing uses the reference's own legs and speed rule in scalar
 arithmetic (:func:`~arsim.paths.reference.plan_legs`, ``schedule_duration``), so the
-cleared reference arrives when the search said.
+cleared reference arrives when the search said. The candidates' whole references, their
+go-around climbs and their fuel are then evaluated together
+(:mod:`~arsim.atc.ars.candidates`).
 """
 
 from __future__ import annotations
@@ -26,9 +28,10 @@ from scipy.optimize import brentq
 
 from arsim.airspace import Waypoint
 from arsim.atc.ars import gaps as gap_search
+from arsim.atc.ars.candidates import Timed, built
 from arsim.atc.ars.gaps import Gap
 from arsim.atc.ars.maneuver import JoinPoint, Maneuver, Start, family
-from arsim.atc.ars.prediction import predicted_fuel, predicted_separation
+from arsim.atc.ars.prediction import predicted_separation
 from arsim.atc.ars.settings import ArsSettings
 from arsim.atc.ars.trail import TrailMetric
 from arsim.atc.decision import Infeasible, binding
@@ -39,16 +42,12 @@ from arsim.atc.missed_approach import (
 )
 from arsim.paths import ReferenceTrajectory
 from arsim.paths.dubins import DubinsPath
-from arsim.paths.go_around import with_go_around
 from arsim.paths.schedule import DEFAULT_MAX_ACCEL, plan_legs, schedule_duration
 from arsim.paths.wind_timing import schedule_duration_in_wind
 from arsim.units import KT
 
 SPEED_LIMIT_MPS = 250.0 * KT
 """ICAO speed limit below FL100 (and Spain's), m/s."""
-
-JOIN_SPEED_TOLERANCE_MPS = 0.5
-"""A maneuver must reach its join at the approach speed there, to this, m/s."""
 
 FIT_GRID = 16
 """Points on which the farthest join of a shape that does not reach the in-trail fix is
@@ -78,15 +77,6 @@ class Plan:
     @property
     def join_fix(self) -> str:
         return self.waypoints[-1].name
-
-
-@dataclass(frozen=True)
-class _Timed:
-    maneuver: Maneuver
-    s3: float
-    waypoints: tuple[Waypoint, ...]
-    legs: tuple[DubinsPath, ...] | None = None
-    """The Dubins legs to ``waypoints`` the timing flew (None: not kept)."""
 
 
 class AircraftReinjectionSystem:
@@ -160,7 +150,7 @@ class AircraftReinjectionSystem:
             )  # fmt: skip
         start = Start(*ctx.pose, ctx.alt, ctx.speed)
         findings: list[Infeasible] = []
-        timed: list[_Timed] = []
+        timed: list[Timed] = []
         for m in maneuvers:
             outcome = self._time(ctx, m, approach, start, s_near, s_far)
             if isinstance(outcome, Infeasible):
@@ -175,10 +165,7 @@ class AircraftReinjectionSystem:
                     gap.leader,
                 )  # fmt: skip
             return binding(findings)
-        built = sorted(
-            (b for b in (self._build(ctx, gap, t) for t in timed) if b is not None),
-            key=lambda b: b[1],
-        )  # cheapest first
+        built = sorted(self._build(ctx, gap, timed), key=lambda b: b[1])  # cheapest first
         refused = 0
         for n, (t, fuel, ref) in enumerate(built):
             trail = TrailMetric.of(ref, approach, _remaining(ctx), t.maneuver)
@@ -238,7 +225,7 @@ class AircraftReinjectionSystem:
         start: Start,
         s_near: float,
         s_far: float,
-    ) -> _Timed | Infeasible | None:
+    ) -> Timed | Infeasible | None:
         """Where ``m`` meets the ghost, or why it cannot (None: it fits nowhere)."""
         track = ctx.procedure.runway.track
         bank = math.radians(self.settings.bank_deg)
@@ -247,8 +234,9 @@ class AircraftReinjectionSystem:
             return m.waypoints(start, JoinPoint(s, *approach.point_at_distance(s)), track)
 
         prefix: dict[tuple[float, ...], list[Any]] = {}
-        flown: dict[tuple[Waypoint, ...], list[DubinsPath]] = {}
-        """The legs of each route timed, for the reference built on the one chosen."""
+        flown: dict[float, tuple[tuple[Waypoint, ...], list[DubinsPath]]] = {}
+        """The route and its legs at each join distance timed, for the reference built on
+        the one chosen (by distance: a route is a function of it, and cheaper to hash)."""
 
         def late(s: float, wps: tuple[Waypoint, ...]) -> float:
             # The climb-out and crosswind do not move with the join: plan them once.
@@ -258,7 +246,7 @@ class AircraftReinjectionSystem:
                 prefix.clear()
                 prefix[key] = plan_legs(wps[:2], ctx.pose, start.speed, bank)
             legs = prefix[key] + plan_legs(wps[2:], (w2.x, w2.y, w2.course), w2.speed, bank)
-            flown[wps] = legs
+            flown[s] = (wps, legs)
             late_flags = [False] * (len(wps) - 1) + [True]
             if ctx.wind is not None and ctx.wind.is_uniform:  # the wind triangle, in floats
                 duration = schedule_duration_in_wind(
@@ -312,52 +300,17 @@ class AircraftReinjectionSystem:
             return math.nan if wps is None else late(s, wps)
 
         s3 = float(brentq(mismatch, s_far, s_near, xtol=0.5))
-        wps = route(s3)
-        if wps is None:
-            return None
-        legs = flown.get(wps)  # the root is a point brentq evaluated: its legs are known
-        return _Timed(m, s3, wps, None if legs is None else tuple(legs))
+        if s3 in flown:  # the root is a point brentq evaluated: its route and legs are known
+            wps, legs = flown[s3]
+            return Timed(m, s3, wps, tuple(legs))
+        at_root = route(s3)
+        return None if at_root is None else Timed(m, s3, at_root)
 
     def _build(
-        self, ctx: MissedApproachContext, gap: Gap, t: _Timed
-    ) -> tuple[_Timed, float, ReferenceTrajectory] | None:
-        """The maneuver's whole reference (to the threshold) and its predicted fuel; None
-        when the reference reaches the join faster than the approach speed there."""
-        approach = gap.ghost
-        rest = [
-            wp
-            for wp, s in zip(approach.waypoints, approach.waypoint_distances, strict=True)
-            if s > t.s3 + 1.0
-        ]
-        bank = math.radians(self.settings.bank_deg)
-        legs = None
-        if t.legs is not None:  # the legs the timing flew, then on along the approach
-            join = t.waypoints[-1]
-            heading = join.course if math.isfinite(join.course) else t.legs[-1].end[2]
-            legs = [*t.legs, *plan_legs(rest, (join.x, join.y, heading), join.speed, bank)]
-        ref = ReferenceTrajectory(
-            [*t.waypoints, *rest],
-            ctx.pose,
-            start_alt=ctx.alt,
-            start_speed=ctx.speed,
-            t0=ctx.t,
-            bank=bank,
-            arrive_at_speed=(t.waypoints[-1].name,),
-            wind=ctx.wind,
-            _legs=legs,
-        )
-        if self.settings.go_around == "performance" and ctx.performance is not None:
-            ref = with_go_around(
-                ref, ctx.performance, ctx.mass_kg, ctx.delta_temp_k, t.waypoints[0].z
-            )
-        join = t.waypoints[-1]
-        at_join = float(
-            ref.state_at_distance(ref.waypoint_distances[len(t.waypoints) - 1]).airspeed
-        )
-        if at_join > join.speed + JOIN_SPEED_TOLERANCE_MPS:
-            return None
-        until = ref.eta(ctx.procedure.mapt.name)
-        return t, predicted_fuel(ctx, ref, until), ref
+        self, ctx: MissedApproachContext, gap: Gap, timed: list[Timed]
+    ) -> list[tuple[Timed, float, ReferenceTrajectory]]:
+        """:func:`~arsim.atc.ars.candidates.built` with these settings."""
+        return built(ctx, gap.ghost, timed, self.settings)
 
     def _clearance(self, ctx: MissedApproachContext, plan: Plan) -> Clearance:
         join = plan.waypoints[-1]

@@ -9,6 +9,7 @@ monitor would report of the ideal aircraft.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -17,6 +18,8 @@ from arsim.atc.decision import Infeasible
 from arsim.atc.missed_approach import MissedApproachContext
 from arsim.atc.separation import SeparationMinima, check_separation_arrays, pairwise_distances
 from arsim.paths import ReferenceTrajectory
+from arsim.paths.sampled import groups, sample
+from arsim.performance import PerformanceModel
 from arsim.units import G0, NM
 
 HISTORY_S = 600
@@ -106,18 +109,44 @@ def predicted_fuel(ctx: MissedApproachContext, ref: ReferenceTrajectory, until_s
     Thrust and fuel flow on the ideal aircraft sampled every ``FUEL_STEP_S``: TAS, its
     rate, path angle, altitude and its rate from the reference, bank atan(V psi_dot / g).
     """
+    return predicted_fuels(ctx, [ref], [until_s])[0]
+
+
+def predicted_fuels(
+    ctx: MissedApproachContext, refs: Sequence[ReferenceTrajectory], until_s: Sequence[float]
+) -> list[float]:
+    """:func:`predicted_fuel` of many references, the thrust and fuel flow of all in one
+    call of the performance model (it is elementwise: each the same to the bit as alone)."""
     perf = ctx.performance
     if perf is None:
-        return math.nan
-    t = np.arange(ctx.t, until_s + FUEL_STEP_S, FUEL_STEP_S)
-    st = ref.state_at(t)
-    tas = st.tas
-    tas_rate = np.gradient(tas, FUEL_STEP_S)
-    turn_rate = np.gradient(np.unwrap(st.heading), FUEL_STEP_S)
+        return [math.nan] * len(refs)
+    if not refs:
+        return []
+    times = [np.arange(ctx.t, until + FUEL_STEP_S, FUEL_STEP_S) for until in until_s]
+    out: list[float] = []
+    for group in groups([t.size for t in times]):
+        out += _fuels(ctx, perf, refs[group], times[group])
+    return out
+
+
+def _fuels(
+    ctx: MissedApproachContext,
+    perf: PerformanceModel,
+    refs: Sequence[ReferenceTrajectory],
+    times: list[np.ndarray],
+) -> list[float]:
+    """The fuel (kg) of each reference over its sample times (s), one row each."""
+    st = sample(refs, times)
+    tas_rate = st.gradient(st.tas, FUEL_STEP_S)
+    turn_rate = st.gradient(np.unwrap(st.heading, axis=1), FUEL_STEP_S)
     bank = np.arctan(st.ground_speed * np.abs(turn_rate) / G0)
     gamma = np.arctan2(st.alt_rate, st.airspeed)  # through the air (ground speed in still air)
     thrust = perf.thrust(
-        tas, tas_rate, gamma, st.alt, st.alt_rate, ctx.mass_kg, bank, ctx.delta_temp_k
+        st.tas, tas_rate, gamma, st.alt, st.alt_rate, ctx.mass_kg, bank, ctx.delta_temp_k
     )
-    flow = perf.fuel_flow(tas, st.alt, st.alt_rate, thrust)
-    return float(np.sum(0.5 * (flow[1:] + flow[:-1]) * np.diff(t)))
+    flows = perf.fuel_flow(st.tas, st.alt, st.alt_rate, thrust)
+    out = []
+    for n, t in enumerate(times):
+        flow = st.row(flows, n)
+        out.append(float(np.sum(0.5 * (flow[1:] + flow[:-1]) * np.diff(t))))
+    return out

@@ -30,9 +30,21 @@ def heading_gap(a: float | np.ndarray, b: float | np.ndarray) -> np.ndarray:
     return np.minimum(d, TWO_PI - d)
 
 
+def tol(r: float, start: tuple[float, ...] = (0.0, 0.0)) -> float:
+    """Position and length tolerance (m) of a path of turn radius r (m) from ``start``.
+
+    Where a tangent degenerates (a straight of zero length between circles 2r apart, a
+    point on a turn circle) the tangent length sqrt(d^2 - 4 r^2) takes the rounding of
+    d^2, about 4 r eps (|x| + r) from centres at coordinates x: it is then good to
+    2 sqrt(eps r (|x| + r)), micrometres at aircraft radii and airport distances.
+    """
+    scale = max(abs(start[0]), abs(start[1])) + r
+    return 1e-6 + 2.0 * math.sqrt(np.finfo(float).eps * r * scale)
+
+
 def assert_ends_at(path: DubinsPath, pose: tuple[float, ...]) -> None:
     x, y, h = path.end
-    assert math.hypot(x - pose[0], y - pose[1]) < 1e-6
+    assert math.hypot(x - pose[0], y - pose[1]) < tol(path.radius, path.start)
     if len(pose) == 3:
         assert heading_gap(h, pose[2]) < 1e-9
 
@@ -293,9 +305,9 @@ def test_path_to_point_is_the_best_final_heading(
     free = path_to_point(start, point, r)
     step = TWO_PI / 360
     fixed = min(shortest_path(start, (*point, k * step), r).length for k in range(360))
-    assert free.length <= fixed + 1e-6
+    assert free.length <= fixed + tol(r, start)
     same = shortest_path(start, (*point, free.end[2]), r)
-    assert same.length == pytest.approx(free.length, abs=1e-6)
+    assert same.length == pytest.approx(free.length, abs=tol(r, start))
 
 
 coord = st.floats(-2e4, 2e4, allow_nan=False)
@@ -353,3 +365,10 @@ def test_the_shortest_path_is_the_first_shortest_word_to_the_bit() -> None:
         assert path.segments == word_segments(a, b, r, path.word)
         assert path.length == min(lengths.values())
         assert next(w for w in WORDS if lengths.get(w) == path.length) == path.word
+
+
+def test_a_point_micrometres_dead_ahead_is_not_a_loop_away() -> None:
+    """Rounding once read a point 10 um ahead as a full turn then 10 um (found by hypothesis)."""
+    for ahead in (1e-6, 1e-5, 1e-4, 1e-3):
+        path = path_to_point((0.0, 0.0, 0.0), (0.0, ahead), 721.2258187604817)
+        assert path.length == pytest.approx(ahead, abs=tol(path.radius))

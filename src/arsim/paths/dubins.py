@@ -41,6 +41,9 @@ _TWO_PI = 2.0 * math.pi
 _FULL_TURN_EPS = 1e-12
 _TANGENT_EPS = 1e-12
 _COINCIDENT_EPS = 1e-9
+_LOOP_EPS = 1e-6
+"""A turn this close to a full circle (rad) towards a point ahead is that point read
+through rounding (a point micrometres ahead), not a loop."""
 _SIGN = {"L": -1.0, "R": 1.0}
 
 
@@ -300,6 +303,9 @@ def _turn_straight(start: Pose, px: float, py: float, r: float, sign: float) -> 
     # The centre-to-point vector is p along the straight and r across it, towards -sign.
     psi = _bearing(dx, dy) + sign * math.atan2(r, p)
     t = _mod2pi(sign * (psi - start[2]))
+    ahead = (px - start[0]) * math.sin(start[2]) + (py - start[1]) * math.cos(start[2])
+    if t > _TWO_PI - _LOOP_EPS and ahead > 0.0:  # a point micrometres ahead: no loop
+        t = 0.0
     return DubinsPath(start, ("R" if sign > 0 else "L") + "S", (r * t, p), r)
 
 

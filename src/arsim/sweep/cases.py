@@ -21,17 +21,17 @@ import pandas as pd
 from arsim.errors import InputRangeError
 from arsim.performance import AircraftData, PerformanceOptions
 from arsim.sim import Scenario
-from arsim.sweep.spec import (
+from arsim.sweep.parameters import (
     LATE_PARAMETERS,
     WHOLE,
     Choice,
     Integers,
     Normal,
     Parameters,
-    SweepSpec,
     Uniform,
     out_of_range,
 )
+from arsim.sweep.spec import SweepSpec
 from arsim.units import KT
 
 PARAMETERS = tuple(Parameters.model_fields)

@@ -62,6 +62,14 @@ def test_a_spec_s_bada_dir_beside_performance_is_the_same_spec_as_in_it() -> Non
     assert plain.performance == Bada3Options() and '"bada_dir": null' in plain.fingerprint()
 
 
+def test_a_bada_dir_keeps_the_spelling_it_was_given_in() -> None:
+    """A sweep begun before options with ``./my-bada/`` keeps its fingerprint and labels."""
+    spec = validate_spec({**SPEC, "performance": "bada3", "bada_dir": "./my-bada/"}, "s")
+    assert spec.performance.bada_dir == "./my-bada/"  # type: ignore[attr-defined]
+    assert '"bada_dir": "./my-bada/"' in spec.fingerprint()
+    assert Bada3Options(bada_dir=Path("/data/bada")).bada_dir == "/data/bada"
+
+
 def test_a_spec_refuses_bada_dir_twice_or_for_openap() -> None:
     twice = {**SPEC, "performance": {"model": "bada3", "bada_dir": "a"}, "bada_dir": "b"}
     with pytest.raises(SweepSpecError, match="bada_dir is given twice"):
@@ -72,7 +80,7 @@ def test_a_spec_refuses_bada_dir_twice_or_for_openap() -> None:
 
 def test_options_resolve_their_paths_from_the_spec_s_directory(tmp_path: Path) -> None:
     relative = Bada3Options(bada_dir=Path("my-bada"))
-    assert relative.relative_to(tmp_path).bada_dir == tmp_path / "my-bada"
+    assert relative.relative_to(tmp_path).bada_dir == str(tmp_path / "my-bada")
     absolute = Bada3Options(bada_dir=Path("/abs/bada"))
     assert absolute.relative_to(tmp_path) == absolute
     assert OpenapOptions().relative_to(tmp_path) == OpenapOptions()

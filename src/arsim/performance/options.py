@@ -10,10 +10,11 @@ is refused naming the model that lacks it.
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
-from typing import TYPE_CHECKING, Literal
+from typing import TYPE_CHECKING, Annotated, Literal
 
-from pydantic import BaseModel, ConfigDict
+from pydantic import BaseModel, BeforeValidator, ConfigDict
 
 if TYPE_CHECKING:
     from arsim.performance.model import AircraftData
@@ -23,6 +24,11 @@ DEMO_LABEL = "pyBADA demo data"
 
 _BADA_COMMON = ("SYNONYM.NEW", "SYNONYM.xml", "BADA.GPF", "GPF.xml")
 """BADA 3 files every model of a directory reads, besides its own OPF and APF."""
+
+
+def _path_text(value: object) -> object:
+    """A path as the text it was given as (``os.fspath``); anything else as it is."""
+    return os.fspath(value) if isinstance(value, os.PathLike) else value
 
 
 class PerformanceOptions(BaseModel):
@@ -46,21 +52,23 @@ class Bada3Options(PerformanceOptions):
     """BADA 3 (:mod:`arsim.performance.bada3`): the paper's model."""
 
     model: Literal["bada3"] = "bada3"
-    bada_dir: Path | None = None
-    """Directory of the user's BADA 3 files (OPF/APF/GPF); None: pyBADA's demo data."""
+    bada_dir: Annotated[str | None, BeforeValidator(_path_text)] = None
+    """Directory of the user's BADA 3 files (OPF/APF/GPF); None: pyBADA's demo data. Kept
+    as written (a Path is taken as its text), so a sweep's fingerprint and the labels of
+    its recorded inputs keep the spec's own spelling (``./my-bada/``)."""
     strict_paper: bool = False
     """Algorithm 2 exactly as the paper prints it: no idle floor, no cruise correction."""
 
     def relative_to(self, base_dir: Path) -> Bada3Options:
-        if self.bada_dir is None or self.bada_dir.expanduser().is_absolute():
+        if self.bada_dir is None or Path(self.bada_dir).expanduser().is_absolute():
             return self
-        return self.model_copy(update={"bada_dir": base_dir / self.bada_dir})
+        return self.model_copy(update={"bada_dir": str(base_dir / self.bada_dir)})
 
     def input_files(self, data: AircraftData) -> dict[str, Path]:
         directory, name = getattr(data, "directory", None), getattr(data, "model", None)
         if not (isinstance(directory, Path) and name):
             return {}
-        label = DEMO_LABEL if self.bada_dir is None else str(self.bada_dir).rstrip("/")
+        label = DEMO_LABEL if self.bada_dir is None else self.bada_dir.rstrip("/")
         names = [*_BADA_COMMON, f"{name}.OPF", f"{name}.APF", f"{name}/{name}.xml"]
         return {f"{label}/{n}": directory / n for n in names if (directory / n).is_file()}
 

@@ -149,7 +149,9 @@ def register_performance(
 
 
 def unregister_performance(name: str) -> None:
-    """Forget a model registered with :func:`register_performance`."""
+    """Forget a model registered with :func:`register_performance` (not a bundled one)."""
+    if name in MODELS:
+        raise ValueError(f"{name} is bundled with arsim and stays registered")
     del REGISTRY[name]
 
 

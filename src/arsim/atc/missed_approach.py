@@ -18,6 +18,7 @@ from arsim.airspace import Procedure, Waypoint
 from arsim.atc.decision import Infeasible
 from arsim.paths import ReferenceTrajectory
 from arsim.performance import PerformanceModel
+from arsim.roots import brentq
 from arsim.wind import Wind
 
 if TYPE_CHECKING:
@@ -183,8 +184,6 @@ def _exit_extension(
     slot: float,
 ) -> float:
     """The stretch (s) of the last circuit that brings the aircraft to ``fix`` at ``slot``."""
-    from scipy.optimize import brentq
-
     def late(x: float) -> float:
         return route(extra, x).eta(fix) - slot
 

@@ -24,7 +24,6 @@ from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
-from scipy.optimize import brentq
 
 from arsim.airspace import Waypoint
 from arsim.atc.ars import gaps as gap_search
@@ -44,6 +43,7 @@ from arsim.paths import ReferenceTrajectory
 from arsim.paths.dubins import DubinsPath
 from arsim.paths.schedule import DEFAULT_MAX_ACCEL, plan_legs, schedule_duration
 from arsim.paths.wind_timing import schedule_duration_in_wind
+from arsim.roots import brentq
 from arsim.units import KT
 
 SPEED_LIMIT_MPS = 250.0 * KT

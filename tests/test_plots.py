@@ -74,3 +74,21 @@ def test_figures_saved_in_parallel_are_the_figures_saved_in_turn(tmp_path) -> No
 
     with pytest.raises(ValueError, match="no data to draw"):  # raised here, not in a copy
         save_figures({**builders, "broken": broken}, tmp_path / "b", jobs=2)
+
+
+def test_figures_drawn_while_this_process_works_are_written_only_at_save(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    from functools import partial
+
+    from arsim.plots.figure import Figures, save_figures
+
+    builders = {f"fig{n}": partial(_line_figure, n + 2) for n in range(4)}
+    drawing = Figures(builders, copies=1)  # a copy starts drawing at once
+    out = tmp_path / "out"
+    assert not out.exists()  # nothing written before save
+    out.mkdir()
+    paths = drawing.save(out, {"late": partial(_line_figure, 9)})  # one known only now
+    assert [p.name for p in paths[-2:]] == ["late.png", "late.pdf"]
+    (tmp_path / "turn").mkdir()
+    alone = save_figures({**builders, "late": partial(_line_figure, 9)}, tmp_path / "turn")
+    for a, b in zip(alone, paths, strict=True):
+        assert a.name == b.name and (a.suffix == ".pdf" or a.read_bytes() == b.read_bytes())

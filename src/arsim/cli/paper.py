@@ -82,7 +82,7 @@ def paper(
     from arsim.outputs import check_output_dir, is_paper_output
     from arsim.performance import load_performance
     from arsim.plots import paper as figures
-    from arsim.plots.figure import save_figures
+    from arsim.plots.figure import Figures
     from arsim.plots.maneuver import maneuver_figure
     from arsim.sim import write_outputs
 
@@ -114,6 +114,19 @@ def paper(
             table, example = run_study(study, jobs=jobs, progress=progress)
         results[model.model] = (study, table.assign(performance=model.model), example)
     study, table, example = results[models[0].model]
+    others = {m.model: results[m.model][1] for m in models[1:]}
+    figs: dict[str, Callable[[], Any]] = {  # the slowest first
+        "instant_comparison": lambda: figures.instant_comparison(example.conventional, example.ars),
+        "conventional_top": lambda: maneuver_figure(example.conventional),
+        "approach_3d": lambda: figures.approach_3d(example.conventional),
+        "ars_top": lambda: maneuver_figure(example.ars),
+        "fuel_savings": lambda: figures.savings(table, "fuel_saving", "Fuel savings"),
+        "time_savings": lambda: figures.savings(table, "time_saving", "Time savings"),
+    }
+    for name, other in others.items():
+        for col, title in (("time_saving", "Time savings"), ("fuel_saving", "Fuel savings")):
+            figs[f"{col}s_{name}"] = partial(figures.savings, other, col, title)
+    drawing = Figures(figs, jobs - 1)  # drawn by copies of this process while the flow flies
     flip = "linear" if go_around == "performance" else "performance"
     flipped = replace(study, go_around=flip)
     shared = flipped.model()
@@ -127,26 +140,13 @@ def paper(
     )  # fmt: skip
     other_example = Example(*other_runs)
     wall = time.perf_counter() - start
-    others = {m.model: results[m.model][1] for m in models[1:]}
 
     out.mkdir(parents=True, exist_ok=True)
     everything = pd.concat([results[m.model][1] for m in models], ignore_index=True)
     atomic_write(out / "savings.csv", lambda fh: everything.to_csv(fh, index=False))
     atomic_write(out / "continuing_flow.csv", lambda fh: continuing.to_csv(fh, index=False))
     written = [out / "savings.csv", out / "continuing_flow.csv"]
-    figs: dict[str, Callable[[], Any]] = {  # the slowest first: they are saved in parallel
-        "instant_comparison": lambda: figures.instant_comparison(example.conventional, example.ars),
-        "conventional_top": lambda: maneuver_figure(example.conventional),
-        "approach_3d": lambda: figures.approach_3d(example.conventional),
-        "ars_top": lambda: maneuver_figure(example.ars),
-        "fuel_savings": lambda: figures.savings(table, "fuel_saving", "Fuel savings"),
-        "time_savings": lambda: figures.savings(table, "time_saving", "Time savings"),
-        "continuing_flow": lambda: figures.continuing_flow(continuing),
-    }
-    for name, other in others.items():
-        for col, title in (("time_saving", "Time savings"), ("fuel_saving", "Fuel savings")):
-            figs[f"{col}s_{name}"] = partial(figures.savings, other, col, title)
-    written += save_figures(figs, out, jobs)
+    written += drawing.save(out, {"continuing_flow": lambda: figures.continuing_flow(continuing)})
     for name, run in (("conventional", example.conventional), ("ars", example.ars)):
         run_dir = out / f"example-{name}"
         write_outputs(run, run_dir)

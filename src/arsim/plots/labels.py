@@ -40,7 +40,7 @@ def place_labels(ax: Any, labels: Sequence[Label], avoid: Sequence[Any] = ()) ->
         from matplotlib.backends.backend_agg import FigureCanvasAgg
 
         FigureCanvasAgg(fig)
-    fig.canvas.draw()  # fix the layout, so display coordinates are final
+    fig.draw_without_rendering()  # fix the layout, so display coordinates are final
     renderer = fig.canvas.get_renderer()
     to_display = ax.transData.transform
     obstacles = [_dense(to_display(np.asarray(a, float).reshape(-1, 2))) for a in avoid if len(a)]
@@ -108,7 +108,7 @@ def place_labels_3d(
         from matplotlib.backends.backend_agg import FigureCanvasAgg
 
         FigureCanvasAgg(fig)
-    fig.canvas.draw()  # the projection is final once the layout is
+    fig.draw_without_rendering()  # the projection is final once the layout is
 
     def flat(x: Any, y: Any, z: Any) -> np.ndarray:
         px, py, _ = proj3d.proj_transform(

@@ -156,5 +156,13 @@ def test_what_a_run_records_changes_nothing_it_measures() -> None:
         assert ars_outcome(a) == ars_outcome(b)
     with pytest.raises(ValueError, match="every field"):
         lean[0].records.to_frame()
+    # In a batch with a scenario recorded in full, the others keep only their own fields,
+    # the values they hold alone.
+    kept = [Simulation(sc[0], performance=PERF)]
+    mixed = Batch([*kept, Simulation(sc[1], performance=PERF, record="separation")]).run()
+    _same(mixed[0], full[0])
+    assert mixed[1].records.fields == lean[1].records.fields
+    for name, column in lean[1].records.columns().items():
+        np.testing.assert_array_equal(mixed[1].records.columns()[name], column)
     with pytest.raises(ValueError, match="record must be"):
         Simulation(MIXED[0], performance=PERF, record="some")

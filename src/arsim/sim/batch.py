@@ -15,6 +15,7 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 
 import numpy as np
+import numpy.typing as npt
 
 from arsim.flight import Fleet, RouteTable
 from arsim.flight.layout import FUEL
@@ -61,13 +62,8 @@ class Batch:
         """Each simulation's flight in this batch (its events, its result)."""
         self._flown = False
         self.entry = self.arrays.entry
-        levels = [sim.record for sim in simulations]
-        self.recorded = np.repeat([level != "none" for level in levels], sizes)
-        """Which aircraft of the fleet are recorded (their scenario keeps records)."""
-        self.record_fields = tuple(
-            sorted({f for level in levels for f in RECORD_LEVELS[level]})
-        )
-        """The record fields some scenario of the batch needs."""
+        self.levels = np.repeat([sim.record for sim in simulations], sizes)
+        """What each aircraft's scenario records of it (a key of ``RECORD_LEVELS``)."""
 
     def run(
         self,
@@ -87,8 +83,7 @@ class Batch:
         runs, f, a = self.runs, self.fleet, self.arrays
         dt = runs[0].scenario.dt_s
         per_record = round(1.0 / dt)
-        records = RecordBuffer(self.record_fields)
-        recorded = None if self.recorded.all() else self.recorded
+        records = self._record_buffers()
         done = np.zeros(len(runs), dtype=bool)
         t_limit = np.array([sim.t_limit for sim in self.simulations])
         spawned = a.spawned
@@ -115,9 +110,10 @@ class Batch:
                 self._fail(k, f"aircraft {i}: non-physical state at t = {t:.1f} s", strict)
                 done[k] = True
             touched = self._events(s_before, fuel_before, t, dt)
-            if step % per_record == 0 and self.record_fields:
-                records.append(t, f, a.phase, self.routes, a.final_start, a.climb_end,
-                               a.climb_d0, a.trail_rules, recorded)  # fmt: skip
+            if step % per_record == 0:
+                for buffer, recorded in records.values():
+                    buffer.append(t, f, a.phase, self.routes, a.final_start, a.climb_end,
+                                  a.climb_d0, a.trail_rules, recorded)  # fmt: skip
             for k in touched:
                 if not done[k] and runs[k].finished():
                     done[k] = True
@@ -132,9 +128,20 @@ class Batch:
                 done[k] = True
             if done.all():
                 break
-        for run, buffer in zip(runs, records.split(self.owner, self.base), strict=True):
-            run.result.records = buffer
+        parts = {level: b.split(self.owner, self.base) for level, (b, _) in records.items()}
+        for k, (run, sim) in enumerate(zip(runs, self.simulations, strict=True)):
+            run.result.records = parts[sim.record][k] if sim.record in parts else RecordBuffer(())
         return [run.result for run in runs]
+
+    def _record_buffers(self) -> dict[str, tuple[RecordBuffer, npt.NDArray[np.bool_] | None]]:
+        """A buffer for each record level some scenario asks for, with the aircraft it
+        records (None: all): a scenario that keeps the separation monitor's fields pays
+        for no more in a batch where another keeps every field."""
+        out = {}
+        for level in sorted(set(self.levels.tolist()) - {"none"}):
+            mine = self.levels == level
+            out[level] = (RecordBuffer(RECORD_LEVELS[level]), None if mine.all() else mine)
+        return out
 
     # -- helpers ------------------------------------------------------------------------
 

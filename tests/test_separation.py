@@ -20,7 +20,7 @@ from arsim.atc import (
     check_separation_arrays,
     pairwise_distances,
 )
-from arsim.atc.separation import ROUNDING_M
+from arsim.atc.separation import ROUNDING_M, first_conflict
 from arsim.errors import InputRangeError
 from arsim.units import FT, NM
 
@@ -644,6 +644,37 @@ def test_row_order_does_not_matter(records: pd.DataFrame, data: st.DataObject) -
         report = check_separation(other, TBS)
         pd.testing.assert_frame_equal(report.conflicts, base.conflicts)
         assert report.to_dict() == base.to_dict()
+
+
+@settings(max_examples=60, deadline=None)
+@given(traffic(), st.sampled_from([SeparationMinima(), TBS]), st.floats(0.0, 5.0))
+def test_first_conflict_is_the_tables_first_row(
+    records: pd.DataFrame, minima: SeparationMinima, ending_from: float
+) -> None:
+    cols = [records[c].to_numpy() for c in ("t_s", "aircraft", "x_m", "y_m", "alt_m")]
+    final = {
+        "on_final": records["on_final"].to_numpy(dtype=bool),
+        "dist_to_threshold_m": records["dist_to_threshold_m"].to_numpy(dtype=float),
+        "speed_mps": records["gs_mps"].to_numpy(dtype=float),
+    }
+    table = check_separation_arrays(*cols, minima=minima, **final).conflicts
+    key = ["t_start_s", "aircraft_a", "aircraft_b", "rule"]
+    pd.testing.assert_frame_equal(  # sorted by start, aircraft, rule
+        table, table.sort_values(key, kind="stable").reset_index(drop=True)
+    )
+    for aircraft in records["aircraft"].unique():
+        mine = check_separation_arrays(*cols, minima=minima, only=aircraft, **final)
+        rows = mine.involving(aircraft)
+        rows = rows[rows.t_end_s >= ending_from]
+        got = first_conflict(
+            *cols, minima=minima, only=aircraft, ending_from_s=ending_from, **final
+        )
+        if rows.empty:
+            assert got is None
+        else:  # the same values (NaN where the table has NaN)
+            assert got is not None and list(got) == list(rows.columns)
+            want = rows.iloc[0].to_dict()
+            assert all(got[k] == want[k] or (got[k] != got[k] and want[k] != want[k]) for k in got)
 
 
 def test_arrays_entry_point_matches_dataframe() -> None:

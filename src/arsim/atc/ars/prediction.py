@@ -1,7 +1,7 @@
 """What ATC predicts of a plan: its separation from the flow, and the fuel it burns.
 
 Both use the ideal (Dubins) trajectories, the paper's "simulated aircraft". The
-separation check applies the monitor's own rules (:func:`check_separation_arrays` with
+separation check applies the monitor's own rules (:func:`first_conflict`, with
 the flow's Ts and the plan's trail rule), so a plan is refused only for a conflict the
 monitor would report of the ideal aircraft.
 """
@@ -16,7 +16,7 @@ import numpy as np
 from arsim.atc.ars.trail import TrailMetric
 from arsim.atc.decision import Infeasible
 from arsim.atc.missed_approach import MissedApproachContext
-from arsim.atc.separation import SeparationMinima, check_separation_arrays, pairwise_distances
+from arsim.atc.separation import SeparationMinima, first_conflict, pairwise_distances
 from arsim.paths import ReferenceTrajectory
 from arsim.paths.sampled import groups, sample
 from arsim.performance import PerformanceModel
@@ -65,30 +65,31 @@ def predicted_separation(
     on, dist = trail.along(st.distance, tt)
     rows.append((tt, np.full(tt.size, ctx.aircraft), st.x, st.y, st.alt, on, dist, st.ground_speed))
     cols = [np.concatenate(c) for c in zip(*rows, strict=True)]
-    report = check_separation_arrays(
+    c = first_conflict(
         cols[0], cols[1], cols[2], cols[3], cols[4],
         on_final=cols[5], dist_to_threshold_m=cols[6], speed_mps=cols[7],
         minima=SeparationMinima(time_s=ctx.spacing_s, pairs=ctx.pair_spacing), only=ctx.aircraft,
+        ending_from_s=ctx.t,
     )  # fmt: skip
-    mine = report.involving(ctx.aircraft)
-    mine = mine[mine.t_end_s >= ctx.t]
-    if len(mine):
-        c = mine.iloc[0]
-        other = int(c.aircraft_b if c.aircraft_a == ctx.aircraft else c.aircraft_a)
-        if c.rule == "time":
+    if c is not None:
+        a, b = int(c["aircraft_a"]), int(c["aircraft_b"])
+        other = b if a == ctx.aircraft else a
+        if c["rule"] == "time":
             need = ctx.spacing_s
             if ctx.pair_spacing is not None:  # the follower is not in the row: the larger
-                a, b = int(c.aircraft_a), int(c.aircraft_b)
                 need = max(ctx.pair_spacing.pair(a, b), ctx.pair_spacing.pair(b, a))
-            margin, unit = need - float(c.min_time_spacing_s), "s"
-            how = f"{float(c.min_time_spacing_s):.0f} s behind in trail"
+            margin, unit = need - float(c["min_time_spacing_s"]), "s"
+            how = f"{float(c['min_time_spacing_s']):.0f} s behind in trail"
         else:
-            margin, unit = 3.0 - float(c.min_horizontal_nm), "NM"
-            how = f"{float(c.min_horizontal_nm):.1f} NM and {float(c.min_vertical_ft):.0f} ft apart"
+            margin, unit = 3.0 - float(c["min_horizontal_nm"]), "NM"
+            how = (
+                f"{float(c['min_horizontal_nm']):.1f} NM and "
+                f"{float(c['min_vertical_ft']):.0f} ft apart"
+            )
         return Infeasible(
-            "conflict", str(c.rule), margin, unit,
-            f"predicted {c.rule} conflict with aircraft {other} at t = {c.t_start_s:.0f} s "
-            f"({how})",
+            "conflict", str(c["rule"]), margin, unit,
+            f"predicted {c['rule']} conflict with aircraft {other} at t = "
+            f"{c['t_start_s']:.0f} s ({how})",
             other_aircraft=other,
         )  # fmt: skip
     ids, in_trail = cols[1], cols[5]

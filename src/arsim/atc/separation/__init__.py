@@ -28,8 +28,9 @@ conflict under the same rule make one row. Records are grouped by exact equality
 record times at once, in chunks of at most ``PAIR_CHUNK`` pairs to bound memory.
 
 Entry points: :func:`check_separation` (a DataFrame of records),
-:func:`check_separation_arrays` (plain arrays, for the engine and the planners) and
-:func:`pairwise_distances` (every pair of every record, for analysis).
+:func:`check_separation_arrays` (plain arrays, for the engine and the planners),
+:func:`first_conflict` (its first conflict of one aircraft, without the table: a planner
+checking routes) and :func:`pairwise_distances` (every pair of every record, for analysis).
 """
 
 from arsim.atc.separation.constants import (
@@ -39,7 +40,7 @@ from arsim.atc.separation.constants import (
     ROUNDING_M,
 )
 from arsim.atc.separation.minima import PairDistances, SeparationMinima, SeparationReport
-from arsim.atc.separation.monitor import check_separation, check_separation_arrays
+from arsim.atc.separation.monitor import check_separation, check_separation_arrays, first_conflict
 from arsim.atc.separation.pairs import pairwise_distances
 
 __all__ = [
@@ -52,5 +53,6 @@ __all__ = [
     "SeparationReport",
     "check_separation",
     "check_separation_arrays",
+    "first_conflict",
     "pairwise_distances",
 ]

@@ -14,12 +14,23 @@ from arsim.arrays import BoolArray
 from arsim.atc.separation.constants import _DISTANCE, _RULE_NAMES, _TIME, ROUNDING_M
 from arsim.atc.separation.history import _FinalHistory
 from arsim.atc.separation.minima import SeparationMinima, SeparationReport, _empty_conflicts
-from arsim.atc.separation.pairs import _chunks, _pair_indices, _prepare
+from arsim.atc.separation.pairs import _chunks, _pair_indices, _prepare, _Sorted
 from arsim.units import FT, NM
 
 
 def _episodes(samples: list[dict[str, npt.NDArray[Any]]]) -> pd.DataFrame:
-    """Merge conflict samples into episodes: same pair, same rule, consecutive records.
+    """The conflict episodes of ``samples`` as the report's table (see
+    :func:`_episode_columns`)."""
+    columns = _episode_columns(samples)
+    return _empty_conflicts() if columns is None else pd.DataFrame(columns)
+
+
+def _episode_columns(
+    samples: list[dict[str, npt.NDArray[Any]]],
+) -> dict[str, npt.NDArray[Any]] | None:
+    """Merge conflict samples into episodes: same pair, same rule, consecutive records;
+    the columns of :data:`CONFLICT_COLUMNS`, sorted by start time, aircraft, rule (None:
+    no sample).
 
     "Consecutive" counts distinct record times of the input, so a record at which the pair
     is separated, or at which one of the two is absent, ends an episode; a stretch of time
@@ -27,7 +38,7 @@ def _episodes(samples: list[dict[str, npt.NDArray[Any]]]) -> pd.DataFrame:
     Sorted and reduced with numpy (a planner judges many candidate routes).
     """
     if not samples:
-        return _empty_conflicts()
+        return None
     col = {key: np.concatenate([part[key] for part in samples]) for key in samples[0]}
     a_code, a_ids = pd.factorize(col["a"], sort=True)
     b_code, b_ids = pd.factorize(col["b"], sort=True)
@@ -45,21 +56,21 @@ def _episodes(samples: list[dict[str, npt.NDArray[Any]]]) -> pd.DataFrame:
     t, h, v, spacing = (col[k][order] for k in ("t", "h", "v", "spacing"))
     with np.errstate(invalid="ignore"):  # an all-NaN spacing stays NaN
         min_spacing = np.fmin.reduceat(spacing, starts)
-    out = pd.DataFrame(
-        {
-            "aircraft_a": np.asarray(a_ids, dtype=object)[a_code[starts]],
-            "aircraft_b": np.asarray(b_ids, dtype=object)[b_code[starts]],
-            "rule": _RULE_NAMES[rule[starts]],
-            "t_start_s": np.minimum.reduceat(t, starts).astype(float),
-            "t_end_s": np.maximum.reduceat(t, starts).astype(float),
-            "n_records": np.diff(np.append(starts, order.size)).astype(np.int64),
-            "min_horizontal_nm": np.minimum.reduceat(h, starts) / NM,
-            "min_vertical_ft": np.minimum.reduceat(v, starts) / FT,
-            "min_time_spacing_s": min_spacing.astype(float),
-        }
-    )
-    out = out.sort_values(["t_start_s", "aircraft_a", "aircraft_b", "rule"], kind="stable")
-    return out.reset_index(drop=True)
+    t_start = np.minimum.reduceat(t, starts).astype(float)
+    # By start time, then aircraft and rule (the codes sort as the ids and names do).
+    by = np.lexsort((rule[starts], b_code[starts], a_code[starts], t_start))
+    first = starts[by]
+    return {
+        "aircraft_a": np.asarray(a_ids, dtype=object)[a_code[first]],
+        "aircraft_b": np.asarray(b_ids, dtype=object)[b_code[first]],
+        "rule": _RULE_NAMES[rule[first]],
+        "t_start_s": t_start[by],
+        "t_end_s": np.maximum.reduceat(t, starts).astype(float)[by],
+        "n_records": np.diff(np.append(starts, order.size)).astype(np.int64)[by],
+        "min_horizontal_nm": (np.minimum.reduceat(h, starts) / NM)[by],
+        "min_vertical_ft": (np.minimum.reduceat(v, starts) / FT)[by],
+        "min_time_spacing_s": min_spacing.astype(float)[by],
+    }
 
 
 def check_separation_arrays(
@@ -90,13 +101,52 @@ def check_separation_arrays(
     two rows of one aircraft at one time.
     """
     m = minima or SeparationMinima()
-    time_rule = m.time_s is not None
     recs = _prepare(
         t_s, aircraft, x_m, y_m, alt_m, on_final, dist_to_threshold_m, speed_mps, ghost,
-        np.asarray(list(exclude)), time_rule,
+        np.asarray(list(exclude)), m.time_s is not None,
     )  # fmt: skip
+    return _report(m, *_judge(m, recs, only))
+
+
+def first_conflict(
+    t_s: npt.ArrayLike,
+    aircraft: npt.ArrayLike,
+    x_m: npt.ArrayLike,
+    y_m: npt.ArrayLike,
+    alt_m: npt.ArrayLike,
+    *,
+    only: object,
+    ending_from_s: float,
+    on_final: npt.ArrayLike | None = None,
+    dist_to_threshold_m: npt.ArrayLike | None = None,
+    speed_mps: npt.ArrayLike | None = None,
+    minima: SeparationMinima | None = None,
+) -> dict[str, Any] | None:
+    """The first conflict episode of aircraft ``only`` that ends at ``ending_from_s`` (s)
+    or later, as a row of :func:`check_separation_arrays`' conflicts table (a dict of
+    :data:`CONFLICT_COLUMNS`), or None: that check's answer without making the table (a
+    planner checks many routes)."""
+    m = minima or SeparationMinima()
+    recs = _prepare(
+        t_s, aircraft, x_m, y_m, alt_m, on_final, dist_to_threshold_m, speed_mps, None,
+        np.asarray([]), m.time_s is not None,
+    )  # fmt: skip
+    columns = _episode_columns(_judge(m, recs, only)[3])
+    if columns is None:
+        return None
+    mine = (columns["aircraft_a"] == only) | (columns["aircraft_b"] == only)
+    at = np.flatnonzero(mine & (columns["t_end_s"] >= ending_from_s))
+    return None if at.size == 0 else {name: col[at[0]] for name, col in columns.items()}
+
+
+def _judge(
+    m: SeparationMinima, recs: _Sorted, only: object | None
+) -> tuple[float, float, float, list[dict[str, npt.NDArray[Any]]], int]:
+    """Every pair of the prepared records ``recs`` (those with ``only``, if given) judged:
+    the smallest squared horizontal (m^2), vertical (m) and time (s) spacings that count,
+    the conflict samples, and the number of pair-records judged."""
     if recs.t.size == 0:
-        return _report(m, math.inf, math.inf, math.inf, [], 0)
+        return math.inf, math.inf, math.inf, [], 0
     h_min2 = (m.horizontal_nm * NM - ROUNDING_M) ** 2
     v_min = m.vertical_ft * FT - ROUNDING_M
     t_limit = (m.time_s - m.time_tolerance_s) if m.time_s is not None else -math.inf
@@ -175,7 +225,7 @@ def check_separation_arrays(
                     "spacing": spacing[k],
                 }
             )
-    return _report(m, min_h2, min_dv, min_spacing, samples, pair_records)
+    return min_h2, min_dv, min_spacing, samples, pair_records
 
 
 

@@ -218,3 +218,32 @@ def test_a_copied_fleet_keeps_its_named_state_the_kernels_rows(a320: Bada3Perfor
         other.step(1.0)
         assert other.y[0] == other.state[layout.Y, 0] > 0.0  # the kernel wrote what y shows
         assert fleet.y[0] == 0.0  # and not into the original
+
+
+@pytest.mark.parametrize("kernel", [True, False])
+def test_a_step_reports_what_it_found(kernel: bool, a320: Bada3Performance) -> None:
+    """Fleet.step's flags and ``before`` are those of the arrays, on either path."""
+    from arsim.airspace import Waypoint
+    from arsim.flight import Fleet, RouteTable, layout
+    from arsim.paths import ReferenceTrajectory
+
+    routes = RouteTable()
+    wps = [Waypoint("A", 0.0, 0.0, 1000.0, 110.0), Waypoint("B", 0.0, 60000.0, 1000.0, 110.0)]
+    fleet = Fleet(3, a320, routes, kernel=kernel)
+    route = routes.add(ReferenceTrajectory(wps))
+    for i in (0, 1):
+        fleet.spawn(i, route, 60000.0)
+    next_wp, end = np.array([1, 0, 1]), np.array([2, 0, 2])  # 1 watches nothing, 2 is idle
+    watch = (next_wp, end, np.array([0.0, 250.0]))
+    passed = []
+    for _ in range(6):
+        progress, fuel = fleet.progress(), fleet.fuel.copy()
+        flags = fleet.step(1.0, watch)
+        np.testing.assert_array_equal(fleet.before, [progress, fuel])
+        passed.append(bool(flags & layout.STEP_PASSED))
+        assert passed[-1] == (fleet.progress()[0] >= 250.0)
+        assert not flags & layout.STEP_NON_PHYSICAL
+    assert not passed[0] and passed[-1] and passed == sorted(passed)  # on, past 250 m
+    assert fleet.step(1.0) == 0  # watching nothing
+    fleet.fuel[1] = np.nan
+    assert fleet.step(1.0, watch) & layout.STEP_NON_PHYSICAL

@@ -48,11 +48,14 @@ import numpy.typing as npt
 from arsim.arrays import BoolArray, FloatArray, IntArray
 from arsim.flight import numpy_step
 from arsim.flight.guidance import GuidanceGains
-from arsim.flight.layout import FLOAT_ROWS, INT_ROWS
+from arsim.flight.layout import FLOAT_ROWS, FUEL, INT_ROWS, STEP_NON_PHYSICAL, STEP_PASSED
 from arsim.flight.routes import RouteTable
 from arsim.performance import PerformanceModel
 from arsim.units import FPM
 from arsim.wind import Wind
+
+Watch = tuple[IntArray, IntArray, FloatArray]
+"""What aircraft watch during a step (see :meth:`Fleet.step`)."""
 
 
 @dataclass(frozen=True)
@@ -118,6 +121,10 @@ class Fleet:
         self.thrust: FloatArray
         self.fuel_flow: FloatArray
         self.config = np.zeros(self.n, dtype=np.int8)
+        self.before: FloatArray = np.zeros((2, self.n))
+        """Along-route distance (m) and fuel burnt (kg) of each aircraft at the start of
+        the last step (what an engine interpolates an event in that step on)."""
+        self._no_watch: IntArray = np.zeros(self.n, dtype=np.intp)
         self.ground_speed: FloatArray
         """Horizontal speed over the ground at the end of the last step, m/s (gs in still air)."""
         # Wind: -1 still air, -2 a uniform wind (its components below), g >= 0 table g.
@@ -300,11 +307,34 @@ class Fleet:
 
     # -- dynamics -----------------------------------------------------------------------
 
-    def step(self, dt: float) -> None:
-        """Advance every active aircraft by dt seconds (the kernel or the numpy path)."""
+    def step(self, dt: float, watch: Watch | None = None) -> int:
+        """Advance every active aircraft by dt seconds (the kernel or the numpy path).
+
+        ``watch`` = (next, end, distances): aircraft i watches the along-route distance
+        ``distances[next[i]]`` while ``next[i] < end[i]`` (an engine's next waypoint).
+        Returns the flags of :data:`~arsim.flight.layout.STEP_PASSED` (an active aircraft
+        is at or past the distance it watches) and ``STEP_NON_PHYSICAL`` (an active
+        aircraft's state x..fuel is not finite, or its speed not positive): found while
+        stepping, so an engine looks closer only when there is something to see.
+        """
+        next_wp, end, distances = watch or (self._no_watch, self._no_watch, np.empty(0))
         if self.uses_kernel():
             from arsim.flight import kernel
 
-            kernel.step(self, float(dt))
-        else:
-            numpy_step.step(self, dt)
+            return kernel.step(self, float(dt), next_wp, end, distances)
+        self.before[0], self.before[1] = self.progress(), self.fuel
+        numpy_step.step(self, dt)
+        return self._flags(next_wp, end, distances)
+
+    def _flags(self, next_wp: IntArray, end: IntArray, distances: FloatArray) -> int:
+        """:meth:`step`'s flags, on arrays (the numpy path)."""
+        flags = 0
+        watching = self.active & (next_wp < end)
+        if watching.any():
+            target = distances[np.minimum(next_wp, len(distances) - 1)]
+            if np.any(watching & (self.progress() >= target)):
+                flags |= STEP_PASSED
+        finite = np.isfinite(self.state[: FUEL + 1].sum(axis=0))
+        if np.any(self.active & ~(finite & (self.gs > 0))):
+            flags |= STEP_NON_PHYSICAL
+        return flags

@@ -49,12 +49,17 @@ def params(fleet: Fleet) -> FloatArray:
     return np.array([float(getattr(lim if hasattr(lim, p) else gains, p)) for p in ly.PARAMS])
 
 
-def step(fleet: Fleet, dt: float) -> None:
-    """Advance every active aircraft of ``fleet`` by dt seconds (Fleet.step's kernel path)."""
+def step(
+    fleet: Fleet, dt: float, next_wp: IntArray, end: IntArray, distances: FloatArray
+) -> int:
+    """Advance every active aircraft of ``fleet`` by dt seconds (Fleet.step's kernel path);
+    its flags, each aircraft watching ``distances[next_wp[i]]`` while next_wp[i] < end[i]."""
     kernel = _kernel()
-    kernel(fleet.state, fleet.istate, fleet.active, fleet.config, fleet.routes.table,
-           fleet.wind_table, fleet.wind_rows, fleet.coefficients(), fleet.kernel_params, dt,
-           fleet.constant_mass)  # fmt: skip
+    return int(
+        kernel(fleet.state, fleet.istate, fleet.active, fleet.config, fleet.routes.table,
+               fleet.wind_table, fleet.wind_rows, fleet.coefficients(), fleet.kernel_params,
+               dt, fleet.constant_mass, fleet.before, next_wp, end, distances)
+    )  # fmt: skip
 
 
 def _kernel() -> Any:
@@ -74,15 +79,30 @@ def _build(fingerprint: int) -> Any:
     @njit(cache=True)
     def kernel(F: FloatArray, Z: IntArray, active: BoolArray, config: Int8Array, R: FloatArray,
                W: FloatArray, wind_rows: IntArray, C: FloatArray, P: FloatArray, dt: float,
-               constant_mass: bool) -> None:  # fmt: skip
+               constant_mass: bool, before: FloatArray, next_wp: IntArray, end: IntArray,
+               distances: FloatArray) -> int:  # fmt: skip
         """Fleet.step for every active aircraft i: state F, Z (layout rows), routes R, wind
-        W, models C, limits and gains P."""
+        W, models C, limits and gains P; ``before`` its distance and fuel at the start,
+        and Fleet.step's flags (Fleet._flags, per aircraft)."""
+        flags = 0
         if fingerprint < 0:  # never: makes the fingerprint a cell of the closure
-            return
+            return flags
         for i in range(F.shape[1]):
+            before[0, i] = R[ly.R_S0, Z[ly.PIECE, i]] + F[ly.DS, i]
+            before[1, i] = F[ly.FUEL, i]
             if active[i]:
                 _aircraft(i, F, Z, config, R, W, wind_rows, C[Z[ly.MODEL, i]], P, dt,
                           constant_mass)  # fmt: skip
+                if next_wp[i] < end[i] and (
+                    R[ly.R_S0, Z[ly.PIECE, i]] + F[ly.DS, i] >= distances[next_wp[i]]
+                ):
+                    flags |= ly.STEP_PASSED
+                total = 0.0  # row by row, as numpy sums the rows
+                for row in range(ly.FUEL + 1):
+                    total += F[row, i]
+                if not (math.isfinite(total) and F[ly.GS, i] > 0.0):
+                    flags |= ly.STEP_NON_PHYSICAL
+        return flags
 
     return kernel
 

@@ -25,6 +25,10 @@ PIECE, LAST_PIECE, ROUTE, MODEL, WIND_GROUP = range(len(INT_ROWS))
 (R_S0, R_X0, R_Y0, R_HEADING0, R_CURVATURE, R_Z0, R_SLOPE, R_V0, R_ACCEL, R_AIR_V0,
  R_AIR_ACCEL, R_S_END, R_CAPTURE_Z) = range(13)  # fmt: skip
 
+STEP_PASSED, STEP_NON_PHYSICAL = 1, 2
+"""Flags of what a step found (Fleet.step's return value): an active aircraft reached the
+distance it watches; an active aircraft's state is not finite, or it stopped."""
+
 PARAMS = ("max_bank", "roll_rate", "max_accel", "min_vs", "max_vs", "lateral_period_s",
           "damping", "max_intercept", "anticipation_s", "altitude_time_s", "speed_time_s",
           "altitude_capture_m")  # fmt: skip

@@ -18,7 +18,7 @@ import numpy as np
 import numpy.typing as npt
 
 from arsim.flight import Fleet, RouteTable
-from arsim.flight.layout import FUEL
+from arsim.flight.layout import FUEL, STEP_NON_PHYSICAL, STEP_PASSED
 from arsim.sim.engine import Simulation, SimulationError, SimulationResult
 from arsim.sim.records import RECORD_LEVELS, RecordBuffer
 from arsim.sim.scenario_run import EngineArrays
@@ -86,6 +86,7 @@ class Batch:
         records = self._record_buffers()
         done = np.zeros(len(runs), dtype=bool)
         t_limit = np.array([sim.t_limit for sim in self.simulations])
+        first_limit = float(t_limit.min())
         spawned = a.spawned
         next_due, step = float(self.entry.min()), 0
         while True:
@@ -102,14 +103,14 @@ class Batch:
                         runs[k].spawn(int(g) - int(self.base[k]), t)
                 waiting = self.entry[~spawned]
                 next_due = float(waiting.min()) if waiting.size else np.inf
-            s_before, fuel_before = f.progress(), f.fuel.copy()
-            f.step(dt)
+            flags = f.step(dt, (a.next_wp, a.wp_end, self.routes.wp_s))
             step += 1
             t = step * dt
-            for k, i in self._non_physical().items():
-                self._fail(k, f"aircraft {i}: non-physical state at t = {t:.1f} s", strict)
-                done[k] = True
-            touched = self._events(s_before, fuel_before, t, dt)
+            if flags & STEP_NON_PHYSICAL:
+                for k, i in self._non_physical().items():
+                    self._fail(k, f"aircraft {i}: non-physical state at t = {t:.1f} s", strict)
+                    done[k] = True
+            touched = self._events(t, dt) if flags & STEP_PASSED else set()
             if step % per_record == 0:
                 for buffer, recorded in records.values():
                     buffer.append(t, f, a.phase, self.routes, a.final_start, a.climb_end,
@@ -120,14 +121,16 @@ class Batch:
                     self._stop(k)
                     if progress is not None:
                         progress(int(done.sum()), len(runs))
-            late = ~done & (t > t_limit)
-            for late_k in np.flatnonzero(late):
+            late = t > first_limit  # some scenario still flying is past its time limit
+            for late_k in np.flatnonzero(~done & (t > t_limit)) if late else ():
                 k = int(late_k)
                 airborne = ", ".join(str(i) for i in self._local(k))
                 self._fail(k, f"aircraft {airborne} still airborne at t = {t:.0f} s", strict)
                 done[k] = True
-            if done.all():
-                break
+            if touched or late or flags & STEP_NON_PHYSICAL:  # some scenario may be over
+                if done.all():
+                    break
+                first_limit = float(t_limit[~done].min())
         parts = {level: b.split(self.owner, self.base) for level, (b, _) in records.items()}
         for k, (run, sim) in enumerate(zip(runs, self.simulations, strict=True)):
             run.result.records = parts[sim.record][k] if sim.record in parts else RecordBuffer(())
@@ -145,14 +148,13 @@ class Batch:
 
     # -- helpers ------------------------------------------------------------------------
 
-    def _events(
-        self, s_before: np.ndarray, fuel_before: np.ndarray, t: float, dt: float
-    ) -> set[int]:
+    def _events(self, t: float, dt: float) -> set[int]:
         """Waypoints passed during the step that ended at t, in time order per aircraft.
 
         Returns the scenarios that had an event.
         """
         f, routes, a = self.fleet, self.routes, self.arrays
+        s_before, fuel_before = f.before
         touched: set[int] = set()
         while True:
             watching = f.active & (a.next_wp < a.wp_end)

@@ -53,8 +53,8 @@ def test_a_rule_replaced_under_the_same_aircraft_is_not_read_from_the_cache(
     route = routes.add(runs[0].references[0] or first.reference)
     fleet.spawn(0, route, 60000.0, 0.0)
     buffer = RecordBuffer()
-    args = (fleet, np.zeros(1, dtype=np.int8), routes, np.full(1, np.inf), np.zeros(1),
-            np.zeros(1))  # fmt: skip
+    trail_rows = np.array([[np.inf], [0.0], [0.0]])  # final_start, climb_end, climb_d0
+    args = (fleet, np.zeros(1, dtype=np.int8), routes, trail_rows)
     s = float(routes.s0[fleet.piece[0]] + fleet.ds[0])
     for t, rule in ((1.0, first), (2.0, second), (3.0, first)):
         buffer.append(t, *args, {0: rule})

@@ -113,8 +113,7 @@ class Batch:
             touched = self._events(t, dt) if flags & STEP_PASSED else set()
             if step % per_record == 0:
                 for buffer, recorded in records.values():
-                    buffer.append(t, f, a.phase, self.routes, a.final_start, a.climb_end,
-                                  a.climb_d0, a.trail_rules, recorded)  # fmt: skip
+                    buffer.append(t, f, a.phase, self.routes, a.trail_rows, a.trail_rules, recorded)
             for k in touched:
                 if not done[k] and runs[k].finished():
                     done[k] = True

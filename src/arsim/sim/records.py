@@ -13,7 +13,7 @@ import numpy as np
 import numpy.typing as npt
 import pandas as pd
 
-from arsim.flight.layout import FLOAT_ROWS
+from arsim.flight.layout import FLOAT_ROWS, INT_ROWS
 from arsim.performance import CONFIG_NAMES
 
 if TYPE_CHECKING:
@@ -56,9 +56,10 @@ RECORD_LEVELS = {"all": _FIELDS, "separation": SEPARATION_FIELDS, "none": ()}
 
 
 _ROWS = ("x", "y", "alt", "heading", "gs", "bank", "gs_rate", "alt_rate", "thrust",
-         "fuel_flow", "fuel", "mass", "ground_speed", "cross")  # fmt: skip
-"""The fleet's state rows a full record keeps; the fields are derived from them once."""
-_SEPARATION_ROWS = ("x", "y", "alt", "ground_speed")
+         "fuel_flow", "fuel", "mass", "ground_speed", "cross", "ds")  # fmt: skip
+"""The fleet's state rows a full record keeps; the fields are derived from them once
+(``ds`` last: with the piece, where the aircraft is along its route)."""
+_SEPARATION_ROWS = ("x", "y", "alt", "ground_speed", "ds")
 
 
 def _row_numbers(names: tuple[str, ...]) -> npt.NDArray[np.intp]:
@@ -67,6 +68,7 @@ def _row_numbers(names: tuple[str, ...]) -> npt.NDArray[np.intp]:
 
 
 _FULL_INDEX = _row_numbers(_ROWS)[:, None]
+_PIECES = np.array([INT_ROWS.index("piece"), INT_ROWS.index("last_piece")])[:, None]
 _SEPARATION_INDEX = _row_numbers(_SEPARATION_ROWS)[:, None]
 
 
@@ -85,11 +87,10 @@ class RecordBuffer:
         self._full = self.fields != SEPARATION_FIELDS
         """Every field but the separation monitor's few kept: rows gathered, derived later."""
         self._raw: list[tuple[Any, ...]] = []
+        self._routes: RouteTable | None = None
         self._trail_key: tuple[tuple[int, int], ...] | None = None
-        self._trail_rules: list[TrailRule] = []
-        self._trail_ids = np.empty(0, dtype=np.intp)
-        self._trail_metrics: Any = None
-        self._trail_other: list[tuple[int, TrailRule]] = []
+        self._trail_sets: list[dict[int, TrailRule]] = []
+        """Each set of trail rules in force while records were taken, in turn."""
 
     def __len__(self) -> int:
         return sum(len(c["aircraft"]) for c in self._chunks) + sum(r[1].size for r in self._raw)
@@ -100,36 +101,28 @@ class RecordBuffer:
         fleet: Fleet,
         phase: npt.NDArray[np.int8],
         routes: RouteTable,
-        final_start: npt.NDArray[np.float64],
-        climb_end: npt.NDArray[np.float64],
-        climb_d0: npt.NDArray[np.float64],
+        trail_rows: npt.NDArray[np.float64],
         trail_rules: Mapping[int, TrailRule] | None = None,
         recorded: npt.NDArray[np.bool_] | None = None,
     ) -> None:
         """Record every active aircraft of ``fleet`` (those ``recorded``) at time t (s).
 
-        An aircraft is in trail on final from ``final_start`` along its route, and on a
-        missed approach's straight climb-out (up to ``climb_end``), where its distance to
-        the threshold runs on from ``climb_d0`` along the runway line (negative past it);
-        an aircraft in ``trail_rules`` (a reinjected one) is placed by its own rule.
+        ``trail_rows`` = (final_start, climb_end, climb_d0), a row each: an aircraft is in
+        trail on final from ``final_start`` along its route, and on a missed approach's
+        straight climb-out (up to ``climb_end``), where its distance to the threshold runs
+        on from ``climb_d0`` along the runway line (negative past it); an aircraft in
+        ``trail_rules`` (a reinjected one) is placed by its own rule, here. The rest is
+        derived once, over all records (``routes`` only grows: its pieces stay put).
         """
         i = np.flatnonzero(fleet.active if recorded is None else fleet.active & recorded)
         if i.size == 0:
             return
-        progress = routes.s0[fleet.piece[i]] + fleet.ds[i]
-        climbing = progress < climb_end[i]
-        to_threshold = np.where(
-            climbing, climb_d0[i] - progress, routes.s_end[fleet.last_piece[i]] - progress
-        )
-        on_final = climbing | (progress >= final_start[i])
-        if trail_rules:
-            self._trail(trail_rules, i, progress, t, on_final, to_threshold)
+        self._routes = routes
         rows = _FULL_INDEX if self._full else _SEPARATION_INDEX
         block = fleet.state[rows, i]  # one gather: a row per state quantity
-        if self._full:
-            self._raw.append((t, i, block, on_final, to_threshold, fleet.config[i], phase[i]))
-        else:
-            self._raw.append((t, i, block, on_final, to_threshold))
+        pieces = fleet.istate[_PIECES, i]
+        kept = (t, i, block, pieces, trail_rows[:, i], self._trail_state(trail_rules))
+        self._raw.append((*kept, fleet.config[i], phase[i]) if self._full else kept)
 
     def _finish(self) -> None:
         """The records gathered so far as one chunk of columns (the derived ones computed)."""
@@ -139,15 +132,28 @@ class RecordBuffer:
         i = np.concatenate([r[1] for r in raw])
         block = np.concatenate([r[2] for r in raw], axis=1)
         row = dict(zip(_ROWS if self._full else _SEPARATION_ROWS, block, strict=True))
+        piece, last_piece = np.concatenate([r[3] for r in raw], axis=1)
+        final_start, climb_end, climb_d0 = np.concatenate([r[4] for r in raw], axis=1)
+        routes = self._routes
+        assert routes is not None  # set by the first append
+        progress = routes.s0[piece] + row["ds"]
+        climbing = progress < climb_end
+        to_threshold = np.where(climbing, climb_d0 - progress, routes.s_end[last_piece] - progress)
+        on_final = climbing | (progress >= final_start)
+        sizes = [r[1].size for r in raw]
+        t = np.repeat([r[0] for r in raw], sizes).astype(float)
+        if any(r[5] >= 0 for r in raw):  # the aircraft placed by their trail rule
+            state = np.repeat([r[5] for r in raw], sizes)
+            self._place(state, i, t, progress, on_final, to_threshold)
         columns = {
             "aircraft": i.astype(np.int32),
-            "t_s": np.repeat([r[0] for r in raw], [r[1].size for r in raw]).astype(float),
+            "t_s": t,
             "x_m": row["x"],
             "y_m": row["y"],
             "alt_m": row["alt"],
             "gs_mps": row["ground_speed"],  # over the ground (gs in still air)
-            "on_final": np.concatenate([r[3] for r in raw]),
-            "dist_to_threshold_m": np.concatenate([r[4] for r in raw]),
+            "on_final": on_final,
+            "dist_to_threshold_m": to_threshold,
         }
         if self._full:
             gs, vs = row["gs"], row["alt_rate"]
@@ -158,53 +164,57 @@ class RecordBuffer:
                 "alt_rate_mps": vs,
                 "gamma_deg": np.degrees(np.arctan2(vs, gs)),
                 "bank_deg": np.degrees(row["bank"]),
-                "config": np.concatenate([r[5] for r in raw]),
+                "config": np.concatenate([r[6] for r in raw]),
                 "thrust_n": row["thrust"],
                 "fuel_flow_kg_s": row["fuel_flow"],
                 "fuel_kg": row["fuel"],
                 "mass_kg": row["mass"],
-                "phase": np.concatenate([r[6] for r in raw]),
+                "phase": np.concatenate([r[7] for r in raw]),
                 "cross_track_m": row["cross"],
             }
         self._chunks.append({name: columns[name] for name in self.fields})
 
-    def _trail(
+    def _trail_state(self, rules: Mapping[int, TrailRule] | None) -> int:
+        """The index of the set of trail rules in force (-1: none), kept while it holds
+        (the key holds the rule objects themselves, so a rule replaced under the same
+        aircraft is a new set)."""
+        if not rules:
+            return -1
+        key = tuple((g, id(rule)) for g, rule in rules.items())
+        if self._trail_key != key:
+            self._trail_key = key
+            self._trail_sets.append(dict(rules))  # held: the ids in the key stay theirs
+        return len(self._trail_sets) - 1
+
+    def _place(
         self,
-        rules: Mapping[int, TrailRule],
+        state: npt.NDArray[np.intp],
         i: npt.NDArray[np.intp],
+        t: npt.NDArray[np.float64],
         progress: npt.NDArray[np.float64],
-        t: float,
         on_final: npt.NDArray[np.bool_],
         to_threshold: npt.NDArray[np.float64],
     ) -> None:
-        """Place the recorded aircraft ``i`` that have a trail rule by their rule, in place.
+        """Place the records of aircraft with a trail rule (record r under the set of rules
+        ``state[r]``) by their rule, in place: the ARS rules (:class:`TrailMetric`) of a
+        set together, on all its records at once; any other rule by itself."""
+        from arsim.atc.ars.trail import TrailMetric, TrailMetrics
 
-        The ARS rules (:class:`TrailMetric`) are evaluated together on arrays kept while
-        the set of rules is unchanged (the key holds the rule objects themselves, so a
-        rule replaced under the same aircraft is a new key); any other rule by itself.
-        """
-        key = tuple((g, id(rule)) for g, rule in rules.items())
-        if self._trail_key != key:
-            from arsim.atc.ars.trail import TrailMetric, TrailMetrics
-
+        for n, rules in enumerate(self._trail_sets):
+            under = state == n
             metric = [g for g, r in rules.items() if type(r) is TrailMetric]
-            self._trail_key, self._trail_rules = key, list(rules.values())  # held: ids stay
-            self._trail_ids = np.array(metric, dtype=np.intp)
-            self._trail_metrics = TrailMetrics([rules[g] for g in metric])  # type: ignore[misc]
-            self._trail_other = [(g, r) for g, r in rules.items() if type(r) is not TrailMetric]
-        ids = self._trail_ids
-        if ids.size:
-            rows = np.minimum(np.searchsorted(i, ids), i.size - 1)
-            present = np.flatnonzero(i[rows] == ids)
-            if present.size:
-                row = rows[present]
-                on, to = self._trail_metrics.along(progress[row], present)
-                on_final[row], to_threshold[row] = on, to
-        for aircraft, rule in self._trail_other:
-            r = int(np.searchsorted(i, aircraft))
-            if r < i.size and i[r] == aircraft:
-                on1, to1 = rule.along(progress[r : r + 1], np.full(1, t))
-                on_final[r], to_threshold[r] = on1[0], to1[0]
+            if metric:
+                ids = np.array(metric)
+                order = np.argsort(ids)
+                pos = np.minimum(np.searchsorted(ids[order], i), ids.size - 1)
+                which = np.where(under & (ids[order][pos] == i), order[pos], -1)  # its metric
+                rows = np.flatnonzero(which >= 0)
+                metrics = TrailMetrics([rules[g] for g in metric])  # type: ignore[misc]
+                on_final[rows], to_threshold[rows] = metrics.along(progress[rows], which[rows])
+            for g, rule in rules.items():
+                if type(rule) is not TrailMetric:
+                    rows = np.flatnonzero(under & (i == g))
+                    on_final[rows], to_threshold[rows] = rule.along(progress[rows], t[rows])
 
     def split(self, owner: npt.NDArray[np.intp], base: npt.NDArray[np.intp]) -> list[RecordBuffer]:
         """The records of each scenario of a batch, numbered from 0 within it.

@@ -44,11 +44,15 @@ class EngineArrays:
         """Index (in the route table's waypoints) of the next waypoint to watch."""
         self.wp_end = np.zeros(self.n, dtype=np.intp)
         """One past the last waypoint of the aircraft's route."""
-        self.final_start = np.full(self.n, math.inf)
+        self.trail_rows = np.zeros((3, self.n))
+        """final_start, climb_end and climb_d0 as the rows of one array (the records
+        gather the three at once)."""
+        self.final_start = self.trail_rows[0]
         """Along-route distance from which each aircraft is in trail on final, m."""
-        self.climb_end = np.zeros(self.n)
+        self.final_start[:] = math.inf
+        self.climb_end = self.trail_rows[1]
         """Along-route distance where a missed approach's straight climb-out ends, m."""
-        self.climb_d0 = np.zeros(self.n)
+        self.climb_d0 = self.trail_rows[2]
         """Distance to threshold where that climb-out began (runs on negative), m."""
         self.trail_rules: dict[int, TrailRule] = {}
         """Aircraft whose place in the sequence their clearance defines (ARS)."""

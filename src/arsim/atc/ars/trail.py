@@ -87,6 +87,7 @@ class TrailMetrics:
         joining = (s >= self.join_start[pick]) & (s < self.join_end[pick])
         own = np.where(climbing, self.d0[pick] - s, self.length[pick] - s)
         index = np.arange(len(self.metrics)) if which is None else which
-        for n in np.flatnonzero(joining):  # a few at a time: each its own ghost
-            own[n] = self.metrics[int(index[n])]._joining_distance(s[n : n + 1])[0]
+        for m in np.unique(index[joining]):  # each metric's joining points: its own ghost
+            at = np.flatnonzero(joining & (index == m))
+            own[at] = self.metrics[int(m)]._joining_distance(s[at])
         return climbing | (s >= self.join_start[pick]), own

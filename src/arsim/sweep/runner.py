@@ -14,6 +14,7 @@ from __future__ import annotations
 import hashlib
 import itertools
 import logging
+import multiprocessing
 import os
 import signal
 import threading
@@ -209,7 +210,7 @@ def _client(scheduler: str, workers: int | None, timeout_s: float) -> Iterator[A
         n = workers or os.cpu_count() or 1
         cluster = None
         try:
-            with _sigint_ignored():
+            with _sigint_ignored(), _forked_workers():
                 cluster = LocalCluster(
                     n_workers=n,
                     threads_per_worker=1,
@@ -238,6 +239,24 @@ def _client(scheduler: str, workers: int | None, timeout_s: float) -> Iterator[A
         raise ArsimUserError(f"cannot reach {scheduler}: {reason}", field="scheduler") from None
     with client:
         yield client
+
+
+@contextmanager
+def _forked_workers() -> Iterator[None]:
+    """The local cluster's workers forked from this process, where the platform forks.
+
+    A spawned worker starts a new interpreter and imports distributed, arsim, numba and
+    pandas again: with the cluster's start and shutdown, about 8 s of a 2-core machine
+    against 0.3 s forked (the copies share this process's imported modules). The workers
+    only fly chunks: nothing of this process's threads is used in them.
+    """
+    import dask
+
+    if "fork" not in multiprocessing.get_all_start_methods():
+        yield
+        return
+    with dask.config.set({"distributed.worker.multiprocessing-method": "fork"}):
+        yield
 
 
 @contextmanager

@@ -218,3 +218,20 @@ def test_sensitivity_gives_p_and_n_and_marks_confounded_parameters() -> None:
     assert table.loc["mass_kg", "n_feasible"] == 40
     expected = spearmanr(jitter, fuel).pvalue
     assert table.loc["spacing_jitter_s", "p_fuel_saving"] == pytest.approx(expected, rel=1e-9)
+
+
+def test_spearman_p_value_is_scipys_to_the_bit() -> None:
+    from scipy.stats import spearmanr
+
+    from arsim.sweep.summary import _spearman_p
+
+    rng = np.random.default_rng(7)
+    for n, ties in ((3, False), (12, True), (200, False), (500, True)):
+        x = rng.normal(size=n)
+        y = 0.4 * x + rng.normal(size=n)
+        if ties:  # ranks averaged over equal values
+            x, y = np.round(x, 1), np.round(y, 1)
+        rho, p = _spearman_p(pd.Series(x), pd.Series(y))
+        assert p == float(spearmanr(x, y).pvalue)
+        assert rho == pytest.approx(float(spearmanr(x, y).statistic), abs=1e-12)
+    assert _spearman_p(pd.Series([1.0, 2.0, 3.0]), pd.Series([2.0, 4.0, 6.0]))[1] == 0.0

@@ -146,7 +146,8 @@ def with_go_arounds(
     target_alts: Sequence[float],
 ) -> list[ReferenceTrajectory]:
     """:func:`with_go_around` of many references of one aircraft (their climbs computed
-    together by :func:`go_around_climbs`)."""
+    together by :func:`go_around_climbs`, the references rebuilt together by
+    :meth:`~arsim.paths.ReferenceTrajectory.with_verticals`)."""
     if not references:
         return []
     at_start = sample(references, [np.array([ref.t0]) for ref in references])
@@ -154,9 +155,15 @@ def with_go_arounds(
     climbs = go_around_climbs(
         references, performance, mass_kg, delta_temp_k, start_alts, target_alts
     )
-    return [
-        ref
-        if climb is None or climb[0].size < 2 or not math.isfinite(float(climb[0][-1]))
-        else ref.with_vertical(climb)
-        for ref, climb in zip(references, climbs, strict=True)
+    climbing = [
+        n
+        for n, climb in enumerate(climbs)
+        if climb is not None and climb[0].size >= 2 and math.isfinite(float(climb[0][-1]))
     ]
+    out = list(references)
+    redone = ReferenceTrajectory.with_verticals(
+        [references[n] for n in climbing], [climbs[n] for n in climbing]
+    )
+    for n, ref in zip(climbing, redone, strict=True):
+        out[n] = ref
+    return out

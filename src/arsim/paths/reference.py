@@ -39,7 +39,8 @@ from __future__ import annotations
 import copy
 import math
 from bisect import bisect_right
-from collections.abc import Collection, Sequence
+from collections.abc import Collection, Mapping, Sequence
+from itertools import accumulate
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -48,14 +49,9 @@ import numpy.typing as npt
 from arsim.arrays import FloatArray
 from arsim.errors import InputRangeError
 from arsim.paths.dubins import NOMINAL_BANK, DubinsPath
+from arsim.paths.joined import Joined, Tables, join, tau_in
 from arsim.paths.pieces import TrajectoryPieces, TrajectoryState
-from arsim.paths.schedule import (
-    DEFAULT_MAX_ACCEL,
-    leg_geometry,
-    plan_legs,
-    schedule_duration,
-    speed_pieces,
-)
+from arsim.paths.schedule import DEFAULT_MAX_ACCEL, plan_legs, schedule_duration, speed_pieces
 from arsim.paths.segments import Pose, SegmentTable, advance, advance_scalar, locate
 from arsim.paths.vertical import altitude_table
 from arsim.paths.wind_timing import ground_pieces
@@ -103,6 +99,42 @@ class ReferenceTrajectory:
         _legs: Sequence[DubinsPath] | None = None,
         _geometry_table: SegmentTable | None = None,
     ):
+        tables = self._setup(
+            waypoints, start, start_alt=start_alt, start_speed=start_speed, t0=t0, bank=bank,
+            max_accel=max_accel, transit_only=transit_only, arrive_at_speed=arrive_at_speed,
+            vertical=vertical, wind=wind, _legs=_legs, _geometry_table=_geometry_table,
+        )  # fmt: skip
+        self._adopt(join([tables])[0])
+
+    @classmethod
+    def many(cls, arguments: Sequence[Mapping[str, Any]]) -> list[ReferenceTrajectory]:
+        """``[ReferenceTrajectory(**a) for a in arguments]``, their tables joined in one
+        pass of array arithmetic (:func:`~arsim.paths.joined.join`: each the same to the
+        bit as alone); a planner's few dozen candidates cost little more than one."""
+        refs = [cls.__new__(cls) for _ in arguments]
+        tables = [ref._setup(**a) for ref, a in zip(refs, arguments, strict=True)]
+        for ref, joined in zip(refs, join(tables) if tables else [], strict=True):
+            ref._adopt(joined)
+        return refs
+
+    def _setup(
+        self,
+        waypoints: Sequence[Waypoint],
+        start: Sequence[float] | None = None,
+        *,
+        start_alt: float | None = None,
+        start_speed: float | None = None,
+        t0: float = 0.0,
+        bank: float = NOMINAL_BANK,
+        max_accel: float = DEFAULT_MAX_ACCEL,
+        transit_only: bool = False,
+        arrive_at_speed: Collection[str] = (),
+        vertical: tuple[ArrayLike, ArrayLike] | None = None,
+        wind: Wind | None = None,
+        _legs: Sequence[DubinsPath] | None = None,
+        _geometry_table: SegmentTable | None = None,
+    ) -> Tables:
+        """Check the arguments (as ``__init__``'s), keep them, plan the legs: the tables to join."""
         wps = tuple(waypoints)
         if len(wps) < (2 if start is None else 1):
             raise InputRangeError("needs at least one leg to fly", field="waypoints")
@@ -144,64 +176,50 @@ class ReferenceTrajectory:
         )
         self.legs: tuple[DubinsPath, ...] = tuple(legs)
         lengths = [leg.length for leg in legs]
-        leg_s0 = np.concatenate(([0.0], np.cumsum(lengths)))
-        self.length = float(leg_s0[-1])
-
-        # Geometry table: the straights and arcs of all legs, end to end.
-        self._geometry = leg_geometry(legs, leg_s0) if _geometry_table is None else _geometry_table
-        g_s0, g_x0, g_y0, g_h0, g_k = self._geometry  # with_vertical: the same path's again
-
-        # Altitude table: linear in distance over each positive-length leg.
-        a_s0, a_z0, a_slope = altitude_table(
-            targets, lengths, leg_s0, z_start, vertical, self.length
-        )
-
-        # Speed table: constant-acceleration pieces and the time at each piece start.
-        p_s0, p_v0, p_a = (
-            np.array(col, dtype=float)
-            for col in speed_pieces(
+        leg_s0 = [0.0, *accumulate(lengths)]  # as np.cumsum: the same additions in turn
+        self.length: float = leg_s0[-1]
+        return Tables(
+            legs=legs,
+            leg_s0=leg_s0,
+            geometry=_geometry_table,  # with_vertical: the same path's again
+            # Altitude table: linear in distance over each positive-length leg.
+            altitude=altitude_table(targets, lengths, leg_s0, z_start, vertical, self.length),
+            # Speed table: constant-acceleration pieces.
+            speed=speed_pieces(
                 lengths,
                 [wp.speed for wp in targets],
                 v_start,
                 max_accel,
                 [wp.name in arrive_at_speed for wp in targets],
-            )
+            ),
+            waypoint_s=leg_s0 if start is None else leg_s0[1:],
         )
-        p_ds = np.diff(np.append(p_s0, self.length))
-        p_v1 = np.sqrt(np.maximum(p_v0**2 + 2.0 * p_a * p_ds, 0.0))
-        p_t0 = np.concatenate(([0.0], np.cumsum(2.0 * p_ds / (p_v0 + p_v1))))
 
-        # One table over the union of breakpoints: each piece has constant a, kappa, slope.
-        s0 = np.unique(np.concatenate((g_s0, a_s0, p_s0)))
-        s0 = s0[(s0 < self.length) | (s0 == 0.0)]
-        g, al, p = locate(g_s0, s0), locate(a_s0, s0), locate(p_s0, s0)
-        x0, y0, h0 = advance(g_x0[g], g_y0[g], g_h0[g], g_k[g], s0 - g_s0[g])
-        dsp = s0 - p_s0[p]
-        v0 = np.sqrt(np.maximum(p_v0[p] ** 2 + 2.0 * p_a[p] * dsp, 0.0))
-        tau0 = p_t0[p] + 2.0 * dsp / (p_v0[p] + v0)
-        self._s0, self._tau0, self._v0, self._a = s0, tau0, v0, p_a[p]
-        self._x0, self._y0, self._h0, self._k = x0, y0, h0, g_k[g]
-        self._slope = a_slope[al]
-        self._z0 = a_z0[al] + self._slope * (s0 - a_s0[al])
+    def _adopt(self, joined: Joined) -> None:
+        """Take the joined pieces: timed in the wind if any, read-only."""
+        self._geometry = joined.geometry
+        p = joined.pieces
+        self._s0, self._tau0, self._v0, self._a = p.s0, p.tau0, p.v0, p.accel
+        self._x0, self._y0, self._h0, self._k = p.x0, p.y0, p.heading0, p.curvature
+        self._slope, self._z0 = p.slope, p.z0
         self._air_v0, self._air_a = self._v0, self._a
         self._route: TrajectoryPieces | None = None
+        self.duration = joined.duration
+        self._wp_s = joined.waypoint_s
+        self._wp_tau = joined.waypoint_tau
         if self.wind is not None:  # the same path on the ground, timed in the wind
-            self._route = TrajectoryPieces(
-                s0, x0, y0, h0, self._k, self._z0, self._slope, v0, self._a, tau0, v0, self._a
-            )
+            self._route = p
             gp = ground_pieces(
-                s0, self.length, x0, y0, h0, self._k, self._z0, self._slope, v0, self._a,
-                self.wind,
+                p.s0, self.length, p.x0, p.y0, p.heading0, p.curvature, p.z0, p.slope, p.v0,
+                p.accel, self.wind,
             )  # fmt: skip
             self._s0, self._x0, self._y0, self._h0 = gp.s0, gp.x0, gp.y0, gp.h0
             self._k = gp.curvature
             self._z0, self._slope, self._air_v0, self._air_a = gp.z0, gp.slope, gp.air_v0, gp.air_a
             self._v0, self._a, self._tau0 = gp.v0, gp.a, gp.tau0
-        self.duration = float(self._tau_at(np.array(self.length)))
-
-        self._wp_s = np.concatenate(([0.0], leg_s0[1:])) if start is None else leg_s0[1:]
-        self._wp_tau = self._tau_at(self._wp_s)
-        names = [wp.name for wp in wps]
+            self.duration = float(self._tau_at(np.array(self.length)))
+            self._wp_tau = self._tau_at(self._wp_s)
+        names = [wp.name for wp in self.waypoints]
         self._index = {name: names.index(name) for name in names}
         for array in [*vars(self).values(), *self._geometry]:
             if isinstance(array, np.ndarray):
@@ -219,14 +237,26 @@ class ReferenceTrajectory:
         """End time, s: arrival at the last waypoint."""
         return self._t0 + self.duration
 
-    def with_vertical(
-        self, vertical: tuple[ArrayLike, ArrayLike] | None
-    ) -> ReferenceTrajectory:
+    def with_vertical(self, vertical: tuple[ArrayLike, ArrayLike] | None) -> ReferenceTrajectory:
         """The same horizontal path and speeds with the altitude ``vertical`` at its start."""
-        return ReferenceTrajectory(
-            **{**self._args, "t0": self._t0}, vertical=vertical, _legs=self.legs,
-            _geometry_table=self._geometry,
-        )  # fmt: skip
+        return ReferenceTrajectory(**self._vertical_arguments(vertical))
+
+    @staticmethod
+    def with_verticals(
+        refs: Sequence[ReferenceTrajectory],
+        verticals: Sequence[tuple[ArrayLike, ArrayLike] | None],
+    ) -> list[ReferenceTrajectory]:
+        """``[ref.with_vertical(v) for ...]`` of many, joined together (:meth:`many`)."""
+        return ReferenceTrajectory.many(
+            [ref._vertical_arguments(v) for ref, v in zip(refs, verticals, strict=True)]
+        )
+
+    def _vertical_arguments(self, vertical: tuple[ArrayLike, ArrayLike] | None) -> dict[str, Any]:
+        """The constructor's arguments of :meth:`with_vertical` (the path's legs and table)."""
+        return {
+            **self._args, "t0": self._t0, "vertical": vertical, "_legs": self.legs,
+            "_geometry_table": self._geometry,
+        }  # fmt: skip
 
     def shifted(self, dt: float) -> ReferenceTrajectory:
         """The same trajectory flown dt seconds later (shares the arrays, no recomputation)."""
@@ -266,10 +296,7 @@ class ReferenceTrajectory:
 
     def _tau_at(self, s: FloatArray) -> FloatArray:
         """Time since t0, s, at along-path distances s (m, within [0, length])."""
-        k = locate(self._s0, s)
-        ds = s - self._s0[k]
-        v = np.sqrt(np.maximum(self._v0[k] ** 2 + 2.0 * self._a[k] * ds, 0.0))
-        return self._tau0[k] + 2.0 * ds / (self._v0[k] + v)
+        return tau_in(locate(self._s0, s), s, self._s0, self._v0, self._a, self._tau0)
 
     def time_at_distance(self, s: ArrayLike) -> FloatArray:
         """Time, s, at which the along-path distance s (m, clipped to [0, length]) is reached."""
@@ -316,9 +343,9 @@ class ReferenceTrajectory:
 
     def state_at_distance(self, s: ArrayLike) -> TrajectoryState:
         """State at along-path distances s (m, clipped to [0, length])."""
-        s = np.clip(np.asarray(s, dtype=float), 0.0, self.length)
-        k = locate(self._s0, s)
-        ds = s - self._s0[k]
+        at: FloatArray = np.clip(np.asarray(s, dtype=float), 0.0, self.length)
+        k = locate(self._s0, at)
+        ds = at - self._s0[k]
         v = np.sqrt(np.maximum(self._v0[k] ** 2 + 2.0 * self._a[k] * ds, 0.0))
         return self._state(k, ds, v)
 

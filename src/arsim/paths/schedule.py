@@ -4,7 +4,8 @@
 :class:`~arsim.paths.reference.ReferenceTrajectory` flies them (the turn radius from the
 faster of the two speeds); :func:`speed_pieces` the constant-acceleration speed pieces of
 the speed rule; :func:`schedule_duration` the time of a schedule in scalar arithmetic for
-planners; :func:`leg_geometry` the legs' straights and arcs end to end as one table.
+planners; :func:`leg_geometry` the legs' straights and arcs end to end as one table
+(:func:`leg_geometries` that of many rows of legs at once).
 """
 
 from __future__ import annotations
@@ -15,7 +16,6 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from arsim.arrays import FloatArray
 from arsim.errors import InputRangeError
 from arsim.paths.dubins import NOMINAL_BANK, DubinsPath, path_to_point, shortest_path
 from arsim.paths.segments import Pose, SegmentTable
@@ -130,17 +130,41 @@ def schedule_duration(
     return total
 
 
-def leg_geometry(legs: Sequence[DubinsPath], leg_s0: FloatArray) -> SegmentTable:
+def leg_geometry(legs: Sequence[DubinsPath], leg_s0: Sequence[float]) -> SegmentTable:
     """The positive-length segments of all legs end to end, as one table from distance 0."""
-    parts = []
-    for leg, s_leg in zip(legs, leg_s0, strict=False):
-        keep = np.asarray(leg.segments) > 0.0
-        table = leg.table
-        parts.append([s_leg + table.s0[keep], *(col[keep] for col in table[1:])])
-    columns = [np.concatenate(col) for col in zip(*parts, strict=True)]
-    if len(columns[0]) == 0:
-        return SegmentTable(*(np.array([v]) for v in (0.0, *legs[0].start, 0.0)))
-    return SegmentTable(*columns)
+    return leg_geometries([legs], [leg_s0])[0]
 
 
-__all__ = ["DEFAULT_MAX_ACCEL", "leg_geometry", "plan_legs", "schedule_duration", "speed_pieces"]
+def leg_geometries(
+    rows: Sequence[Sequence[DubinsPath]], leg_s0: Sequence[Sequence[float]]
+) -> list[SegmentTable]:
+    """:func:`leg_geometry` of each row of legs (one or more) with its leg start distances
+    (m), all rows' segments in one pass of array arithmetic."""
+    if not rows:
+        return []
+    legs = [leg for row in rows for leg in row]
+    tables = [leg.table for leg in legs]
+    sizes = [len(leg.segments) for leg in legs]
+    s_leg = [s for row, starts in zip(rows, leg_s0, strict=True) for s in starts[: len(row)]]
+    row_of = np.repeat(np.repeat(np.arange(len(rows)), [len(row) for row in rows]), sizes)
+    keep = np.array([d > 0.0 for leg in legs for d in leg.segments], dtype=bool)
+    s0 = np.repeat(np.array(s_leg, dtype=float), sizes) + np.concatenate([t.s0 for t in tables])
+    columns = [s0[keep], *(np.concatenate([t[i] for t in tables])[keep] for i in range(1, 5))]
+    ends = np.cumsum(np.bincount(row_of[keep], minlength=len(rows)))
+    out = []
+    for n, (start, end) in enumerate(zip([0, *ends[:-1]], ends, strict=True)):
+        if start == end:  # no distance to fly: the start pose, going straight
+            out.append(SegmentTable(*(np.array([v]) for v in (0.0, *rows[n][0].start, 0.0))))
+        else:
+            out.append(SegmentTable(*(col[start:end] for col in columns)))
+    return out
+
+
+__all__ = [
+    "DEFAULT_MAX_ACCEL",
+    "leg_geometries",
+    "leg_geometry",
+    "plan_legs",
+    "schedule_duration",
+    "speed_pieces",
+]

@@ -25,7 +25,7 @@ ArrayLike = npt.ArrayLike
 def altitude_table(
     targets: Sequence[Waypoint],
     lengths: Sequence[float],
-    leg_s0: FloatArray,
+    leg_s0: Sequence[float],
     z_start: float,
     vertical: tuple[ArrayLike, ArrayLike] | None,
     length: float,
@@ -58,7 +58,7 @@ Table = tuple[FloatArray, FloatArray, FloatArray]
 def _with_vertical(
     rows: Table,
     vertical: tuple[ArrayLike, ArrayLike],
-    leg_s0: FloatArray,
+    leg_s0: Sequence[float],
     z: Sequence[float],
     length: float,
 ) -> Table:

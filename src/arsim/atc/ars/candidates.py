@@ -49,7 +49,7 @@ def built(
 ) -> list[tuple[Timed, float, ReferenceTrajectory]]:
     """Each timed maneuver with its predicted fuel (kg) and whole reference, in the order
     given, without those that reach the join faster than the approach speed there."""
-    refs = [reference(ctx, approach, t, settings) for t in timed]
+    refs = references(ctx, approach, timed, settings)
     if settings.go_around == "performance" and ctx.performance is not None:
         refs = with_go_arounds(
             refs, ctx.performance, ctx.mass_kg, ctx.delta_temp_k, [t.waypoints[0].z for t in timed]
@@ -66,28 +66,34 @@ def reference(
 ) -> ReferenceTrajectory:
     """The maneuver's reference through its waypoints and on along the approach (the
     altitude linear between waypoints: the go-around climb is laid on it afterwards)."""
-    rest = [
-        wp
-        for wp, s in zip(approach.waypoints, approach.waypoint_distances, strict=True)
-        if s > t.s3 + 1.0
-    ]
+    return references(ctx, approach, [t], settings)[0]
+
+
+def references(
+    ctx: MissedApproachContext,
+    approach: ReferenceTrajectory,
+    timed: list[Timed],
+    settings: ArsSettings,
+) -> list[ReferenceTrajectory]:
+    """:func:`reference` of each timed maneuver, built together
+    (:meth:`~arsim.paths.ReferenceTrajectory.many`)."""
+    along = list(zip(approach.waypoints, approach.waypoint_distances.tolist(), strict=True))
     bank = math.radians(settings.bank_deg)
-    legs = None
-    if t.legs is not None:  # the legs the timing flew, then on along the approach
-        join = t.waypoints[-1]
-        heading = join.course if math.isfinite(join.course) else t.legs[-1].end[2]
-        legs = [*t.legs, *plan_legs(rest, (join.x, join.y, heading), join.speed, bank)]
-    return ReferenceTrajectory(
-        [*t.waypoints, *rest],
-        ctx.pose,
-        start_alt=ctx.alt,
-        start_speed=ctx.speed,
-        t0=ctx.t,
-        bank=bank,
-        arrive_at_speed=(t.waypoints[-1].name,),
-        wind=ctx.wind,
-        _legs=legs,
-    )
+    shared = {
+        "start": ctx.pose, "start_alt": ctx.alt, "start_speed": ctx.speed, "t0": ctx.t,
+        "bank": bank, "wind": ctx.wind,
+    }  # fmt: skip
+    arguments = []
+    for t in timed:
+        rest = [wp for wp, s in along if s > t.s3 + 1.0]
+        legs = None
+        if t.legs is not None:  # the legs the timing flew, then on along the approach
+            join = t.waypoints[-1]
+            heading = join.course if math.isfinite(join.course) else t.legs[-1].end[2]
+            legs = [*t.legs, *plan_legs(rest, (join.x, join.y, heading), join.speed, bank)]
+        own = {"waypoints": [*t.waypoints, *rest], "arrive_at_speed": (t.waypoints[-1].name,)}
+        arguments.append({**shared, **own, "_legs": legs})
+    return ReferenceTrajectory.many(arguments)
 
 
 def joins_at_speed(t: Timed, ref: ReferenceTrajectory) -> bool:

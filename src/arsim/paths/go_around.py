@@ -27,6 +27,10 @@ MAX_VS = 4000.0 * FPM
 STEP_S = 1.0
 """Integration step of the climb, s."""
 
+EARLY_RATE_MPS = 6.0
+"""Climb rate, m/s, up to whose top a climb is first integrated (most climb faster): one
+still below its target there is integrated again over its whole horizon."""
+
 
 def go_around_climb(
     reference: ReferenceTrajectory,
@@ -57,16 +61,25 @@ def go_around_climbs(
     climb is the same to the bit as alone)."""
     climbing = [n for n, (a, b) in enumerate(zip(start_alts, target_alts, strict=True)) if b > a]
     out: list[tuple[np.ndarray, np.ndarray] | None] = [None] * len(references)
-    times = {n: _times(references[n], start_alts[n], target_alts[n]) for n in climbing}
-    for group in groups([times[n].size for n in climbing]):
-        rows = climbing[group]
-        tops = _climbs(
-            [references[n] for n in rows], [times[n] for n in rows], performance, mass_kg,
-            delta_temp_k, np.array([start_alts[n] for n in rows]),
-            np.array([target_alts[n] for n in rows]), max_vs,
-        )  # fmt: skip
-        for n, top in zip(rows, tops, strict=True):
-            out[n] = top
+    full = {n: _times(references[n], start_alts[n], target_alts[n]) for n in climbing}
+    # First the samples up to where a climb at EARLY_RATE_MPS would top out, then all of
+    # them for the climbs not at their top by then (the samples agree where both are).
+    early = {
+        n: full[n][: max(3, math.ceil((target_alts[n] - start_alts[n]) / EARLY_RATE_MPS))]
+        for n in climbing
+    }
+    for times in (early, full):
+        todo = [n for n in climbing if out[n] is None]
+        for group in groups([times[n].size for n in todo]):
+            rows = todo[group]
+            tops = _climbs(
+                [references[n] for n in rows], [times[n] for n in rows], performance, mass_kg,
+                delta_temp_k, np.array([start_alts[n] for n in rows]),
+                np.array([target_alts[n] for n in rows]), max_vs,
+                [times[n].size == full[n].size for n in rows],
+            )  # fmt: skip
+            for n, top in zip(rows, tops, strict=True):
+                out[n] = top
     return out
 
 
@@ -86,8 +99,11 @@ def _climbs(
     z0: np.ndarray,
     z1: np.ndarray,
     max_vs: float,
-) -> list[tuple[np.ndarray, np.ndarray]]:
-    """The climbs of ``refs`` sampled at ``times``, from ``z0`` to ``z1`` (m), one row each."""
+    whole: list[bool],
+) -> list[tuple[np.ndarray, np.ndarray] | None]:
+    """The climbs of ``refs`` sampled at ``times``, from ``z0`` to ``z1`` (m), one row each;
+    None for a row not ``whole`` (its times cut short) that is not at its top before its
+    last sample (whose one-sided derivatives a longer row would not have)."""
     st = sample(refs, times)
     v = np.maximum(st.airspeed, 1.0)  # TAS (the ground speed in still air)
     v_dot = st.gradient(v, STEP_S)
@@ -103,8 +119,13 @@ def _climbs(
         steps = 0.5 * (rate[:, 1:] + rate[:, :-1]) * STEP_S
         climbed = np.cumsum(np.concatenate((np.zeros((v.shape[0], 1)), steps), axis=1), axis=1)
         alt = np.minimum(z0[:, None] + climbed, z1[:, None])
+    hit = alt >= z1[:, None]
+    first = np.argmax(hit, axis=1)  # the first sample at the target (0: none)
+    topped = hit[np.arange(len(refs)), first] & (first < st.size - 1)
     return [
         _top(st.row(st.distance, n), st.row(alt, n), st.row(climbed, n), z0[n], z1[n])
+        if whole[n] or topped[n]
+        else None
         for n in range(len(refs))
     ]
 

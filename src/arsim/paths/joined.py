@@ -193,6 +193,8 @@ def join(tables: Sequence[Tables]) -> list[Joined]:
     pieces = Rows.grouped(s0, row, len(tables))
     tau = tau_in(locate_rows(pieces, q.values, q.row), q.values, s0, v0, columns[8], tau0)
 
+    for array in (*columns, q.values, tau, *(col for table in built for col in table)):
+        array.flags.writeable = False  # and so each trajectory's slices of them
     out = []
     for n, geometry in enumerate(geometries):
         cut = slice(pieces.first[n], pieces.last[n] + 1)

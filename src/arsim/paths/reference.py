@@ -219,11 +219,10 @@ class ReferenceTrajectory:
             self._v0, self._a, self._tau0 = gp.v0, gp.a, gp.tau0
             self.duration = float(self._tau_at(np.array(self.length)))
             self._wp_tau = self._tau_at(self._wp_s)
+            for array in (*gp, self._wp_tau):
+                array.flags.writeable = False  # as the joined pieces are
         names = [wp.name for wp in self.waypoints]
         self._index = {name: names.index(name) for name in names}
-        for array in [*vars(self).values(), *self._geometry]:
-            if isinstance(array, np.ndarray):
-                array.flags.writeable = False
 
     # -- time ---------------------------------------------------------------------------
 

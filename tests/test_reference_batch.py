@@ -104,7 +104,7 @@ def test_a_reference_built_alone_is_the_plain_join_of_its_tables() -> None:
         if arguments.get("wind") is not None:
             continue
         ref = ReferenceTrajectory(**arguments)
-        tables = ReferenceTrajectory.__new__(ReferenceTrajectory)._setup(**arguments)
+        tables = ReferenceTrajectory(**arguments, _defer=True)._pending
         plain = _plain_join(tables._replace(geometry=ref._geometry), ref.length)
         for name, want, got in zip(ref.pieces._fields, plain, ref.pieces, strict=False):
             assert want.tobytes() == got.tobytes(), name

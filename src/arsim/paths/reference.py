@@ -98,43 +98,8 @@ class ReferenceTrajectory:
         wind: Wind | None = None,
         _legs: Sequence[DubinsPath] | None = None,
         _geometry_table: SegmentTable | None = None,
+        _defer: bool = False,
     ):
-        tables = self._setup(
-            waypoints, start, start_alt=start_alt, start_speed=start_speed, t0=t0, bank=bank,
-            max_accel=max_accel, transit_only=transit_only, arrive_at_speed=arrive_at_speed,
-            vertical=vertical, wind=wind, _legs=_legs, _geometry_table=_geometry_table,
-        )  # fmt: skip
-        self._adopt(join([tables])[0])
-
-    @classmethod
-    def many(cls, arguments: Sequence[Mapping[str, Any]]) -> list[ReferenceTrajectory]:
-        """``[ReferenceTrajectory(**a) for a in arguments]``, their tables joined in one
-        pass of array arithmetic (:func:`~arsim.paths.joined.join`: each the same to the
-        bit as alone); a planner's few dozen candidates cost little more than one."""
-        refs = [cls.__new__(cls) for _ in arguments]
-        tables = [ref._setup(**a) for ref, a in zip(refs, arguments, strict=True)]
-        for ref, joined in zip(refs, join(tables) if tables else [], strict=True):
-            ref._adopt(joined)
-        return refs
-
-    def _setup(
-        self,
-        waypoints: Sequence[Waypoint],
-        start: Sequence[float] | None = None,
-        *,
-        start_alt: float | None = None,
-        start_speed: float | None = None,
-        t0: float = 0.0,
-        bank: float = NOMINAL_BANK,
-        max_accel: float = DEFAULT_MAX_ACCEL,
-        transit_only: bool = False,
-        arrive_at_speed: Collection[str] = (),
-        vertical: tuple[ArrayLike, ArrayLike] | None = None,
-        wind: Wind | None = None,
-        _legs: Sequence[DubinsPath] | None = None,
-        _geometry_table: SegmentTable | None = None,
-    ) -> Tables:
-        """Check the arguments (as ``__init__``'s), keep them, plan the legs: the tables to join."""
         wps = tuple(waypoints)
         if len(wps) < (2 if start is None else 1):
             raise InputRangeError("needs at least one leg to fly", field="waypoints")
@@ -178,7 +143,7 @@ class ReferenceTrajectory:
         lengths = [leg.length for leg in legs]
         leg_s0 = [0.0, *accumulate(lengths)]  # as np.cumsum: the same additions in turn
         self.length: float = leg_s0[-1]
-        return Tables(
+        self._pending = Tables(
             legs=legs,
             leg_s0=leg_s0,
             geometry=_geometry_table,  # with_vertical: the same path's again
@@ -194,9 +159,22 @@ class ReferenceTrajectory:
             ),
             waypoint_s=leg_s0 if start is None else leg_s0[1:],
         )
+        if not _defer:  # (many: joined with the others')
+            self._adopt(join([self._pending])[0])
+
+    @classmethod
+    def many(cls, arguments: Sequence[Mapping[str, Any]]) -> list[ReferenceTrajectory]:
+        """``[ReferenceTrajectory(**a) for a in arguments]``, their tables joined in one
+        pass of array arithmetic (:func:`~arsim.paths.joined.join`: each the same to the
+        bit as alone); a planner's few dozen candidates cost little more than one."""
+        refs = [cls(**a, _defer=True) for a in arguments]
+        for ref, joined in zip(refs, join([r._pending for r in refs]) if refs else [], strict=True):
+            ref._adopt(joined)
+        return refs
 
     def _adopt(self, joined: Joined) -> None:
-        """Take the joined pieces: timed in the wind if any, read-only."""
+        """Take the joined pieces (of the pending tables): timed in the wind if any, read-only."""
+        del self._pending
         self._geometry = joined.geometry
         p = joined.pieces
         self._s0, self._tau0, self._v0, self._a = p.s0, p.tau0, p.v0, p.accel

@@ -66,6 +66,8 @@ def test_many_references_are_each_the_one_built_alone_to_the_bit() -> None:
     together = ReferenceTrajectory.many([*ARGUMENTS, *ARGUMENTS[::-1]])
     for ref, arguments in zip(together, [*ARGUMENTS, *ARGUMENTS[::-1]], strict=True):
         _assert_same(ReferenceTrajectory(**arguments), ref)
+        if ref.wind is None:  # its own arrays: keeping it keeps none of the others'
+            assert all(a.base is None for a in (*ref.pieces, *ref._geometry, ref._wp_tau))
     assert ReferenceTrajectory.many([]) == []
 
 

@@ -193,19 +193,31 @@ def join(tables: Sequence[Tables]) -> list[Joined]:
     pieces = Rows.grouped(s0, row, len(tables))
     tau = tau_in(locate_rows(pieces, q.values, q.row), q.values, s0, v0, columns[8], tau0)
 
-    for array in (*columns, q.values, tau, *(col for table in built for col in table)):
-        array.flags.writeable = False  # and so each trajectory's slices of them
+    several = len(tables) > 1
+
+    def own(array: FloatArray) -> FloatArray:
+        """A trajectory's slice, read-only: a copy when several are joined (so that a
+        trajectory kept keeps no memory of the others')."""
+        if several:
+            array = array.copy()
+        array.flags.writeable = False
+        return array
+
+    made = {id(table) for table in built}
     out = []
     for n, geometry in enumerate(geometries):
+        if id(geometry) in made:  # (a given one is another trajectory's: its own already)
+            geometry = SegmentTable(*(own(col) for col in geometry))
         cut = slice(pieces.first[n], pieces.last[n] + 1)
-        s, x, y, h, k, z, gradient, v, accel, t = (col[cut] for col in columns)
+        s, x, y, h, k, z, gradient, v, accel, t = (own(col[cut]) for col in columns)
+        at_waypoints = slice(q.first[n], q.last[n])
         out.append(
             Joined(
                 geometry,
                 TrajectoryPieces(s, x, y, h, k, z, gradient, v, accel, t, v, accel),
                 float(tau[q.last[n]]),
-                q.values[q.first[n] : q.last[n]],
-                tau[q.first[n] : q.last[n]],
+                own(q.values[at_waypoints]),
+                own(tau[at_waypoints]),
             )
         )
     return out

@@ -313,12 +313,16 @@ def _ignores_sigint(pid: int) -> bool:
 
 
 def _workers(session: int) -> int:
-    """Worker processes (multiprocessing's spawned children) in the session ``session``."""
+    """Worker processes in the session ``session``: multiprocessing's spawned children, or
+    copies forked from its leader (the same command line)."""
     count = 0
+    leader = (Path("/proc") / str(session) / "cmdline").read_bytes()
     for entry in Path("/proc").iterdir():
         try:
-            if entry.name.isdigit() and os.getsid(int(entry.name)) == session:
-                count += b"spawn_main" in (entry / "cmdline").read_bytes()
+            if entry.name.isdigit() and int(entry.name) != session:
+                if os.getsid(int(entry.name)) == session:
+                    line = (entry / "cmdline").read_bytes()
+                    count += b"spawn_main" in line or line == leader
         except OSError:
             continue
     return count

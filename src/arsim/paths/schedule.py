@@ -4,20 +4,36 @@
 :class:`~arsim.paths.reference.ReferenceTrajectory` flies them (the turn radius from the
 faster of the two speeds); :func:`speed_pieces` the constant-acceleration speed pieces of
 the speed rule; :func:`schedule_duration` the time of a schedule in scalar arithmetic for
-planners; :func:`leg_geometry` the legs' straights and arcs end to end as one table.
+planners, :func:`route_duration` that of the legs to some waypoints; :func:`leg_geometry`
+the legs' straights and arcs end to end as one table.
+
+:func:`plan_legs` and :func:`route_duration` run compiled (:mod:`arsim.paths.dubins_kernel`,
+the same bits) unless ``compiled=False`` or the environment variable ``ARSIM_KERNEL=numpy``
+was set when this module was imported; the Python of :mod:`arsim.paths.dubins` and this
+module stays the reference.
 """
 
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Sequence
+from types import ModuleType
 from typing import TYPE_CHECKING
 
 import numpy as np
 
 from arsim.arrays import FloatArray
 from arsim.errors import InputRangeError
-from arsim.paths.dubins import NOMINAL_BANK, DubinsPath, path_to_point, shortest_path
+from arsim.paths.dubins import (
+    NOMINAL_BANK,
+    POINT_WORDS,
+    WORDS,
+    DubinsPath,
+    _pose,
+    path_to_point,
+    shortest_path,
+)
 from arsim.paths.segments import Pose, SegmentTable
 from arsim.units import G0
 
@@ -26,6 +42,9 @@ if TYPE_CHECKING:
 
 DEFAULT_MAX_ACCEL = 0.5
 """Default bound on the longitudinal (horizontal) acceleration of the ideal aircraft, m/s^2."""
+
+COMPILED = os.environ.get("ARSIM_KERNEL", "").strip().lower() != "numpy"
+"""Whether legs are planned compiled by default (read once: the lookup costs a microsecond)."""
 
 
 def speed_pieces(
@@ -79,18 +98,26 @@ def plan_legs(
     bank: float = NOMINAL_BANK,
     *,
     transit_only: bool = False,
+    compiled: bool | None = None,
 ) -> list[DubinsPath]:
     """The Dubins leg to each waypoint in turn from ``pose``, as the reference flies them.
 
     A leg's turn is flown at its start, before the speed change towards the leg's
     waypoint speed is done: its radius is that of the faster of the two speeds, so the
     ideal aircraft never banks beyond ``bank`` (a slower leg would need more).
+    ``compiled``: the kernel (None: unless ``ARSIM_KERNEL=numpy``) or the Python.
     """
+    g_tan = _g_tan(bank)
+    if _compiled(compiled) and len(targets) > 0:
+        start = _pose(pose, "start")
+        ok, words, segments, headings, radii = _kernel().legs(
+            _rows(targets), *start, float(v_start), g_tan, transit_only
+        )
+        if ok:  # else the Python below raises what is wrong
+            return _paths(start, targets, words.tolist(), segments.tolist(), headings.tolist(),
+                          radii.tolist())  # fmt: skip
     legs: list[DubinsPath] = []
     v_turn = v_start
-    if not 0.0 < bank < 0.5 * math.pi:
-        raise InputRangeError("bank angle must be in (0, 90) degrees", field="bank")
-    g_tan = G0 * math.tan(bank)  # R = V^2 / (g0 tan(bank)), as turn_radius
     for wp in targets:
         v = max(v_turn, wp.speed)
         radius = v * v / g_tan
@@ -104,6 +131,87 @@ def plan_legs(
         legs.append(leg)
         pose = (wp.x, wp.y, heading)
         v_turn = wp.speed
+    return legs
+
+
+def route_duration(
+    targets: Sequence[Waypoint],
+    pose: Pose,
+    v_start: float,
+    bank: float = NOMINAL_BANK,
+    max_accel: float = DEFAULT_MAX_ACCEL,
+    late: Sequence[bool] | None = None,
+    *,
+    compiled: bool | None = None,
+) -> float:
+    """Time (s) to fly the legs :func:`plan_legs` gives to ``targets`` from ``pose`` at
+    the speed rule: :func:`schedule_duration` of their lengths, in one compiled call."""
+    g_tan = _g_tan(bank)
+    if _compiled(compiled) and len(targets) > 0:
+        duration = _kernel().route_duration(
+            _rows(targets, late), *_pose(pose, "start"), float(v_start), g_tan, float(max_accel)
+        )
+        if not math.isnan(duration):  # else the Python below raises what is wrong, or agrees
+            return float(duration)
+    legs = plan_legs(targets, pose, v_start, bank, compiled=False)
+    speeds = [wp.speed for wp in targets]
+    return schedule_duration([leg.length for leg in legs], speeds, v_start, max_accel, late)
+
+
+def _g_tan(bank: float) -> float:
+    """g0 tan(bank), m/s^2: a turn of radius R = V^2 / (g0 tan(bank)), as turn_radius."""
+    if not 0.0 < bank < 0.5 * math.pi:
+        raise InputRangeError("bank angle must be in (0, 90) degrees", field="bank")
+    return G0 * math.tan(bank)
+
+
+def _compiled(compiled: bool | None) -> bool:
+    """Whether to plan with the kernel: as asked, else :data:`COMPILED`."""
+    return COMPILED if compiled is None else compiled
+
+
+_KERNEL: ModuleType | None = None
+
+
+def _kernel() -> ModuleType:
+    """:mod:`arsim.paths.dubins_kernel`, imported (with numba) at the first use."""
+    global _KERNEL
+    if _KERNEL is None:
+        from arsim.paths import dubins_kernel
+
+        _KERNEL = dubins_kernel
+    return _KERNEL
+
+
+def _rows(targets: Sequence[Waypoint], late: Sequence[bool] | None = None) -> FloatArray:
+    """The targets as the kernel's rows: x (m), y (m), course (rad, NaN when free), speed
+    (m/s), and 1 where the leg to it changes speed late (see speed_pieces), else 0."""
+    flags = late if late is not None else [False] * len(targets)
+    rows = [
+        v
+        for wp, at_end in zip(targets, flags, strict=True)
+        for v in (wp.x, wp.y, getattr(wp, "course", math.nan), wp.speed, at_end)
+    ]
+    return np.array(rows, dtype=float).reshape(len(targets), 5)
+
+
+def _paths(
+    start: Pose,
+    targets: Sequence[Waypoint],
+    words: list[int],
+    segments: list[list[float]],
+    headings: list[float],
+    radii: list[float],
+) -> list[DubinsPath]:
+    """The kernel's legs as DubinsPath, each from the previous waypoint (start: ``start``)."""
+    legs = []
+    for wp, word, seg, heading, radius in zip(targets, words, segments, headings, radii,
+                                              strict=True):  # fmt: skip
+        if word < len(WORDS):
+            legs.append(DubinsPath(start, WORDS[word], (seg[0], seg[1], seg[2]), radius))
+        else:
+            legs.append(DubinsPath(start, POINT_WORDS[word - len(WORDS)], (seg[0], seg[1]), radius))
+        start = (float(wp.x), float(wp.y), heading)
     return legs
 
 
@@ -143,4 +251,11 @@ def leg_geometry(legs: Sequence[DubinsPath], leg_s0: FloatArray) -> SegmentTable
     return SegmentTable(*columns)
 
 
-__all__ = ["DEFAULT_MAX_ACCEL", "leg_geometry", "plan_legs", "schedule_duration", "speed_pieces"]
+__all__ = [
+    "DEFAULT_MAX_ACCEL",
+    "leg_geometry",
+    "plan_legs",
+    "route_duration",
+    "schedule_duration",
+    "speed_pieces",
+]

@@ -41,8 +41,7 @@ from arsim.atc.missed_approach import (
     MissedApproachContext,
 )
 from arsim.paths import ReferenceTrajectory
-from arsim.paths.dubins import DubinsPath
-from arsim.paths.schedule import DEFAULT_MAX_ACCEL, plan_legs, schedule_duration
+from arsim.paths.schedule import DEFAULT_MAX_ACCEL, plan_legs, route_duration
 from arsim.paths.wind_timing import schedule_duration_in_wind
 from arsim.units import KT
 
@@ -233,38 +232,31 @@ class AircraftReinjectionSystem:
         def route(s: float) -> tuple[Waypoint, ...] | None:
             return m.waypoints(start, JoinPoint(s, *approach.point_at_distance(s)), track)
 
-        prefix: dict[tuple[float, ...], list[Any]] = {}
-        flown: dict[float, tuple[tuple[Waypoint, ...], list[DubinsPath]]] = {}
-        """The route and its legs at each join distance timed, for the reference built on
-        the one chosen (by distance: a route is a function of it, and cheaper to hash)."""
+        flown: dict[float, tuple[Waypoint, ...]] = {}
+        """The route at each join distance timed, for the reference built on the one chosen
+        (by distance: a route is a function of it, and cheaper to hash)."""
 
         def late(s: float, wps: tuple[Waypoint, ...]) -> float:
-            # The climb-out and crosswind do not move with the join: plan them once.
-            w1, w2 = wps[0], wps[1]
-            key = (w1.x, w1.y, w1.course, w1.speed, w2.x, w2.y, w2.course, w2.speed)
-            if key not in prefix:
-                prefix.clear()
-                prefix[key] = plan_legs(wps[:2], ctx.pose, start.speed, bank)
-            legs = prefix[key] + plan_legs(wps[2:], (w2.x, w2.y, w2.course), w2.speed, bank)
-            flown[s] = (wps, legs)
+            flown[s] = wps
             late_flags = [False] * (len(wps) - 1) + [True]
-            if ctx.wind is not None and ctx.wind.is_uniform:  # the wind triangle, in floats
+            if ctx.wind is None:  # still air: the legs' lengths and times in one kernel call
+                duration = route_duration(
+                    wps, ctx.pose, start.speed, bank, DEFAULT_MAX_ACCEL, late_flags
+                )
+                return ctx.t + duration - approach.time_of_distance(s)
+            legs = plan_legs(wps, ctx.pose, start.speed, bank)
+            if ctx.wind.is_uniform:  # the wind triangle, in floats
                 duration = schedule_duration_in_wind(
                     legs, [w.speed for w in wps], start.speed, DEFAULT_MAX_ACCEL, late_flags,
                     ctx.wind.east_mps[0], ctx.wind.north_mps[0],
                 )  # fmt: skip
                 return ctx.t + duration - float(approach.time_at_distance(s))
-            if ctx.wind is not None:  # a wind by altitude: the reference itself
-                ref = ReferenceTrajectory(
-                    wps, ctx.pose, start_alt=ctx.alt, start_speed=start.speed, t0=ctx.t,
-                    bank=bank, arrive_at_speed=(wps[-1].name,), wind=ctx.wind, _legs=legs,
-                )  # fmt: skip
-                return ref.t_end - float(approach.time_at_distance(s))
-            duration = schedule_duration(
-                [leg.length for leg in legs], [w.speed for w in wps], start.speed,
-                DEFAULT_MAX_ACCEL, [False] * (len(wps) - 1) + [True],
+            # a wind by altitude: the reference itself
+            ref = ReferenceTrajectory(
+                wps, ctx.pose, start_alt=ctx.alt, start_speed=start.speed, t0=ctx.t,
+                bank=bank, arrive_at_speed=(wps[-1].name,), wind=ctx.wind, _legs=legs,
             )  # fmt: skip
-            return ctx.t + duration - approach.time_of_distance(s)
+            return ref.t_end - float(approach.time_at_distance(s))
 
         near_route = route(s_near)
         if near_route is None:
@@ -300,9 +292,9 @@ class AircraftReinjectionSystem:
             return math.nan if wps is None else late(s, wps)
 
         s3 = float(brentq(mismatch, s_far, s_near, xtol=0.5))
-        if s3 in flown:  # the root is a point brentq evaluated: its route and legs are known
-            wps, legs = flown[s3]
-            return Timed(m, s3, wps, tuple(legs))
+        if s3 in flown:  # the root is a point brentq evaluated: its route is known
+            wps = flown[s3]
+            return Timed(m, s3, wps, tuple(plan_legs(wps, ctx.pose, start.speed, bank)))
         at_root = route(s3)
         return None if at_root is None else Timed(m, s3, at_root)
 

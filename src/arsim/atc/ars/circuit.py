@@ -19,6 +19,7 @@ the planner builds that profile), or at ``climb_gradient`` between the fixes
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import asdict, dataclass
 from functools import cached_property
@@ -34,6 +35,13 @@ from arsim.units import KT, NM
 Level = Literal["level", "above"]
 Fix = tuple[float, float, float, float]
 """x, y (m), course (rad) of a fix, and its path distance from the downwind end (m)."""
+
+
+@functools.lru_cache(maxsize=256)
+def circuit_radius(speed: float, bank_deg: float) -> float:
+    """turn_radius (m) at ``speed`` (m/s) and ``bank_deg`` (deg), remembered: the family,
+    and each maneuver's radius with it, is built anew at every plan."""
+    return float(turn_radius(speed, math.radians(bank_deg)))
 
 
 def ahead(h: float) -> tuple[float, float]:
@@ -84,10 +92,9 @@ class Circuit:
     def family(cls, settings: ArsSettings, speeds_mps: tuple[float, ...]) -> list[Maneuver]:
         """Both sides x speeds x climb-outs x (level at the radar offset, or above, tight)."""
         out: list[Maneuver] = []
-        bank = math.radians(settings.bank_deg)
         for side in ("right", "left"):
             for v in speeds_mps:
-                tight = cls.min_offset(float(turn_radius(v, bank)), settings)
+                tight = cls.min_offset(circuit_radius(v, settings.bank_deg), settings)
                 for d1 in settings.climb_outs_m:
                     for level, offset in (
                         ("level", max(settings.radar_offset_m, tight)),
@@ -113,7 +120,7 @@ class Circuit:
     @cached_property
     def radius(self) -> float:
         """Turn radius of the circuit, R = V^2 / (g0 tan(bank)), m."""
-        return float(turn_radius(self.params.speed_mps, math.radians(self.settings.bank_deg)))
+        return circuit_radius(self.params.speed_mps, self.settings.bank_deg)
 
     def waypoints(
         self, start: Start, join: JoinPoint, runway_track: float

@@ -12,6 +12,7 @@ A new shape is one file: a class with ``shape``, ``family(settings)``, ``waypoin
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from typing import ClassVar, Literal, Protocol
 
@@ -101,9 +102,10 @@ def family(
 AUX_PREFIX = "ARS"
 
 
-def aux_names(n: int) -> list[str]:
+@functools.cache
+def aux_names(n: int) -> tuple[str, ...]:
     """Names of n auxiliary waypoints: ARS1 ... ARSn (the join last)."""
-    return [f"{AUX_PREFIX}{i + 1}" for i in range(n)]
+    return tuple(f"{AUX_PREFIX}{i + 1}" for i in range(n))
 
 
 def join_index(reference: ReferenceTrajectory) -> int:

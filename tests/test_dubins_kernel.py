@@ -9,7 +9,6 @@ CCC words at their limits), points on a turn circle.
 from __future__ import annotations
 
 import math
-import sys
 
 import numpy as np
 import pytest
@@ -22,13 +21,9 @@ from arsim.paths import ReferenceTrajectory, dubins
 from arsim.paths import dubins_kernel as kernel
 from arsim.paths.schedule import plan_legs, route_duration
 from arsim.paths.segments import Pose
+from test_dubins import heading, pose, pose_pairs, radius  # the same random poses
 
 TWO_PI = 2.0 * math.pi
-
-coord = st.floats(-2e4, 2e4, allow_nan=False)
-heading = st.floats(-2 * TWO_PI, 2 * TWO_PI, allow_nan=False)
-radius = st.floats(50.0, 5_000.0, allow_nan=False)
-pose = st.tuples(coord, coord, heading)
 
 
 def test_the_tolerances_are_the_python_ones() -> None:
@@ -57,7 +52,7 @@ def test_hypot_is_pythons_on_many_distances() -> None:
 
 
 @settings(max_examples=500, deadline=None)
-@given(st.lists(st.floats(0.0, 1e5), min_size=0, max_size=8))
+@given(st.lists(st.floats(-1e16, 1e16), min_size=0, max_size=8))
 def test_sum_is_pythons(values: list[float]) -> None:
     assert kernel.py_sum(np.array(values, dtype=float), len(values)) == sum(values)
     if len(values) == 3:
@@ -65,43 +60,25 @@ def test_sum_is_pythons(values: list[float]) -> None:
 
 
 @st.composite
-def pose_pairs(draw: st.DrawFn) -> tuple[Pose, Pose, float]:
-    """Random pairs, and the degenerate ones: close, collinear, on the start circle, the same
-    point, the same pose, circles tangent (2 r apart: CSC opposite; 4 r: CCC)."""
-    r = draw(radius)
-    start = draw(pose)
-    kind = draw(st.sampled_from(
-        ["free", "near", "collinear", "on-circle", "same-point", "same-pose", "tangent"]
-    ))  # fmt: skip
-    if kind == "free":
-        end = draw(pose)
-    elif kind == "near":
-        scale = draw(st.sampled_from([1e-9, 0.01, 1.0, 4.0]))
-        dx, dy = draw(st.tuples(*[st.floats(-scale * r, scale * r)] * 2))
-        end = (start[0] + dx, start[1] + dy, draw(heading))
-    elif kind == "collinear":
-        d = draw(st.floats(0.0, 30_000.0))
-        end = (start[0] + d * math.sin(start[2]), start[1] + d * math.cos(start[2]), start[2])
-    elif kind == "on-circle":
-        sign, angle = draw(st.sampled_from([-1.0, 1.0])), draw(st.floats(0.0, TWO_PI))
-        cx, cy = kernel._centre(*start, sign, r)
-        h = start[2] + sign * angle
-        end = (cx - sign * r * math.cos(h), cy + sign * r * math.sin(h), h)
-    elif kind == "same-point":
-        end = (start[0], start[1], draw(heading))
-    elif kind == "same-pose":
-        end = (start[0], start[1], start[2] + draw(st.sampled_from([0.0, TWO_PI, -TWO_PI])))
-    else:  # the end's circle `last` is k r from the start's circle `first`
-        first, last = draw(st.sampled_from([-1.0, 1.0])), draw(st.sampled_from([-1.0, 1.0]))
-        k, bearing, h = draw(st.sampled_from([2.0, 4.0])), draw(heading), draw(heading)
-        cx, cy = kernel._centre(*start, first, r)
-        ex, ey = cx + k * r * math.sin(bearing), cy + k * r * math.cos(bearing)
-        end = (ex - last * r * math.cos(h), ey + last * r * math.sin(h), h)
-    return start, end, r
+def degenerate_pairs(draw: st.DrawFn) -> tuple[Pose, Pose, float]:
+    """Beyond test_dubins' pairs: the same pose (to a turn), and turn circles tangent (2 r
+    apart: the CSC words of opposite turns at their limit; 4 r: the CCC words')."""
+    r, start = draw(radius), draw(pose)
+    if draw(st.booleans()):
+        return start, (start[0], start[1], start[2] + draw(st.sampled_from([0.0, TWO_PI]))), r
+    first, last = draw(st.sampled_from([-1.0, 1.0])), draw(st.sampled_from([-1.0, 1.0]))
+    k, bearing, h = draw(st.sampled_from([2.0, 4.0])), draw(heading), draw(heading)
+    cx, cy = kernel._centre(*start, first, r)
+    ex, ey = cx + k * r * math.sin(bearing), cy + k * r * math.cos(bearing)
+    return start, (ex - last * r * math.cos(h), ey + last * r * math.sin(h), h), r
+
+
+any_pairs = st.one_of(pose_pairs(), degenerate_pairs())
+"""Random pairs, close, collinear, on the start circle, the same point or pose, tangent."""
 
 
 @settings(max_examples=1500, deadline=None)
-@given(pose_pairs())
+@given(any_pairs)
 def test_shortest_is_shortest_path(
     case: tuple[Pose, Pose, float],
 ) -> None:
@@ -112,7 +89,7 @@ def test_shortest_is_shortest_path(
 
 
 @settings(max_examples=1500, deadline=None)
-@given(pose_pairs(), st.booleans())
+@given(any_pairs, st.booleans())
 def test_to_point_is_path_to_point(
     case: tuple[Pose, Pose, float], transit_only: bool
 ) -> None:
@@ -183,6 +160,3 @@ def test_bad_legs_raise_the_same_either_way(compiled: bool) -> None:
         route_duration([ok], (0.0, 0.0, 0.0), 80.0, bank=2.0, compiled=compiled)
     assert plan_legs([], (0.0, math.nan, 0.0), 80.0, compiled=compiled) == []
 
-
-def test_the_kernel_follows_this_pythons_sum_and_hypot() -> None:
-    assert kernel.PY312 is (sys.version_info >= (3, 12))

@@ -163,44 +163,41 @@ def py_hypot(x: float, y: float) -> float:
 
 
 @njit(cache=True)
+def _add(total: float, comp: float, x: float) -> tuple[float, float]:
+    """One step of sum(): total + x, and the Neumaier compensation from Python 3.12."""
+    if not PY312:
+        return total + x, comp
+    t = total + x
+    if abs(total) >= abs(x):
+        comp += (total - t) + x
+    else:
+        comp += (x - t) + total
+    return t, comp
+
+
+@njit(cache=True)
+def _compensated(total: float, comp: float) -> float:
+    """The end of sum(): the compensation added when nonzero and finite."""
+    return total + comp if comp != 0.0 and math.isfinite(comp) else total
+
+
+@njit(cache=True)
 def py_sum(values: FloatArray, n: int) -> float:
     """sum(values[:n]) of floats to the bit (0 + the first, then plain or Neumaier)."""
     if n == 0:
         return 0.0
-    total = 0.0 + values[0]
-    c = 0.0
+    total, comp = 0.0 + values[0], 0.0
     for i in range(1, n):
-        x = values[i]
-        if PY312:
-            t = total + x
-            if abs(total) >= abs(x):
-                c += (total - t) + x
-            else:
-                c += (x - t) + total
-            total = t
-        else:
-            total += x
-    if c != 0.0 and math.isfinite(c):
-        total += c
-    return total
+        total, comp = _add(total, comp, values[i])
+    return _compensated(total, comp)
 
 
 @njit(cache=True)
 def _sum3(a: float, b: float, c: float) -> float:
     """sum((a, b, c)) to the bit."""
-    if not PY312:
-        return 0.0 + a + b + c
-    total, comp = 0.0 + a, 0.0
-    for x in (b, c):
-        t = total + x
-        if abs(total) >= abs(x):
-            comp += (total - t) + x
-        else:
-            comp += (x - t) + total
-        total = t
-    if comp != 0.0 and math.isfinite(comp):
-        total += comp
-    return total
+    total, comp = _add(0.0 + a, 0.0, b)
+    total, comp = _add(total, comp, c)
+    return _compensated(total, comp)
 
 
 @njit(cache=True)

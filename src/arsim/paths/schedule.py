@@ -188,11 +188,10 @@ def _rows(targets: Sequence[Waypoint], late: Sequence[bool] | None = None) -> Fl
     (m/s), and 1 where the leg to it changes speed late (see speed_pieces), else 0."""
     flags = late if late is not None else [False] * len(targets)
     rows = [
-        v
+        (wp.x, wp.y, getattr(wp, "course", math.nan), wp.speed, at_end)
         for wp, at_end in zip(targets, flags, strict=True)
-        for v in (wp.x, wp.y, getattr(wp, "course", math.nan), wp.speed, at_end)
     ]
-    return np.array(rows, dtype=float).reshape(len(targets), 5)
+    return np.array(rows, dtype=float)
 
 
 def _paths(

@@ -129,7 +129,8 @@ class Circuit:
         sign = 1.0 if p.side == "right" else -1.0
         radius = self.radius
         h3 = join.course
-        side_x, side_y = (sign * c for c in right_of(h3))
+        rx, ry = right_of(h3)
+        side_x, side_y = sign * rx, sign * ry
         tx, ty = ahead(runway_track)
         x1, y1 = start.x + p.climb_out_m * tx, start.y + p.climb_out_m * ty
         x2, y2 = x1 + p.offset_m * side_x, y1 + p.offset_m * side_y

@@ -11,8 +11,9 @@ maneuvers that meet the slot are ranked by the fuel the performance model predic
 their reference, and the cheapest whose prediction keeps separation is cleared; how
 many others met the slot, and how many cheaper ones were refused for a predicted
 conflict, are recorded. Timing uses the reference's own legs and speed rule in scalar
-arithmetic (:func:`~arsim.paths.reference.plan_legs`, ``schedule_duration``), so the
-cleared reference arrives when the search said. The candidates' whole references, their
+arithmetic (:func:`~arsim.paths.schedule.route_duration`: ``plan_legs`` and
+``schedule_duration`` in one compiled call, the same bits), so the cleared reference
+arrives when the search said. The candidates' whole references, their
 go-around climbs and their fuel are then evaluated together
 (:mod:`~arsim.atc.ars.candidates`).
 """

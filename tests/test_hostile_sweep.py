@@ -319,10 +319,10 @@ def _workers(session: int) -> int:
     leader = (Path("/proc") / str(session) / "cmdline").read_bytes()
     for entry in Path("/proc").iterdir():
         try:
-            if entry.name.isdigit() and int(entry.name) != session:
-                if os.getsid(int(entry.name)) == session:
-                    line = (entry / "cmdline").read_bytes()
-                    count += b"spawn_main" in line or line == leader
+            pid = int(entry.name) if entry.name.isdigit() else session
+            if pid != session and os.getsid(pid) == session:
+                line = (entry / "cmdline").read_bytes()
+                count += b"spawn_main" in line or line == leader
         except OSError:
             continue
     return count

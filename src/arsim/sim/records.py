@@ -195,26 +195,45 @@ class RecordBuffer:
         on_final: npt.NDArray[np.bool_],
         to_threshold: npt.NDArray[np.float64],
     ) -> None:
-        """Place the records of aircraft with a trail rule (record r under the set of rules
-        ``state[r]``) by their rule, in place: the ARS rules (:class:`TrailMetric`) of a
-        set together, on all its records at once; any other rule by itself."""
+        """Place the records of aircraft with a trail rule (record r taken under the set of
+        rules ``state[r]``) by their rule, in place: each record is matched to its
+        aircraft's rule in its set, then the ARS rules (:class:`TrailMetric`) are evaluated
+        together on all their records at once, any other rule on its own records."""
         from arsim.atc.ars.trail import TrailMetric, TrailMetrics
 
-        for n, rules in enumerate(self._trail_sets):
-            under = state == n
-            metric = [g for g, r in rules.items() if type(r) is TrailMetric]
-            if metric:
-                ids = np.array(metric)
-                order = np.argsort(ids)
-                pos = np.minimum(np.searchsorted(ids[order], i), ids.size - 1)
-                which = np.where(under & (ids[order][pos] == i), order[pos], -1)  # its metric
-                rows = np.flatnonzero(which >= 0)
-                metrics = TrailMetrics([rules[g] for g in metric])  # type: ignore[misc]
-                on_final[rows], to_threshold[rows] = metrics.along(progress[rows], which[rows])
-            for g, rule in rules.items():
-                if type(rule) is not TrailMetric:
-                    rows = np.flatnonzero(under & (i == g))
-                    on_final[rows], to_threshold[rows] = rule.along(progress[rows], t[rows])
+        rules: dict[int, TrailRule] = {}  # each rule once, by identity
+        keys, which = [], []  # (set, aircraft) of every rule in force, and its rule
+        width = int(i.max()) + 1
+        for n, held in enumerate(self._trail_sets):
+            for g, rule in held.items():
+                if g < width:
+                    keys.append(n * width + g)
+                    which.append(id(rule))
+                    rules.setdefault(id(rule), rule)
+        if not keys:
+            return
+        order = np.argsort(keys)
+        key_sorted = np.asarray(keys, dtype=np.int64)[order]
+        rows = np.flatnonzero(state >= 0)
+        wanted = state[rows].astype(np.int64) * width + i[rows]
+        at = np.minimum(np.searchsorted(key_sorted, wanted), key_sorted.size - 1)
+        found = key_sorted[at] == wanted
+        rows, rule_of = rows[found], np.asarray(which, dtype=np.int64)[order][at[found]]
+        metric = [k for k, r in rules.items() if type(r) is TrailMetric]
+        ids = np.array(list(rules), dtype=np.int64)
+        slot = np.array([metric.index(k) if k in metric else -1 for k in ids.tolist()])
+        by_id = np.argsort(ids)
+        position = slot[by_id[np.searchsorted(ids[by_id], rule_of)]]  # -1: not a metric
+        placed = position >= 0
+        if placed.any():
+            together = TrailMetrics([rules[k] for k in metric])  # type: ignore[misc]
+            where = rows[placed]
+            on_final[where], to_threshold[where] = together.along(
+                progress[where], position[placed]
+            )
+        for k in {int(k) for k in rule_of[~placed]}:  # any other rule, on its own records
+            where = rows[~placed][rule_of[~placed] == k]
+            on_final[where], to_threshold[where] = rules[k].along(progress[where], t[where])
 
     def split(self, owner: npt.NDArray[np.intp], base: npt.NDArray[np.intp]) -> list[RecordBuffer]:
         """The records of each scenario of a batch, numbered from 0 within it.

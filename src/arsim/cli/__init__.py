@@ -3,11 +3,20 @@
 A user's mistake (an :class:`~arsim.errors.ArsimUserError`, or an option typer rejects)
 is printed as one line on stderr and exits with status 2; anything else is a bug and
 keeps its traceback.
+
+The commands run with numpy's transparent huge pages off (``NUMPY_MADVISE_HUGEPAGE=0``,
+unless the variable is already set; before numpy is imported, so every process a command
+starts inherits it): numpy asks for huge pages for every array of 4 MiB or more, and
+where the kernel grants them on request (THP in ``madvise`` mode) each large short-lived
+array then faults in zeroed 2 MiB pages, a fifth of a sweep's CPU time.
 """
 
 from __future__ import annotations
 
+import os
 import sys
+
+os.environ.setdefault("NUMPY_MADVISE_HUGEPAGE", "0")
 
 import typer
 

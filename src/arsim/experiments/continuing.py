@@ -89,7 +89,8 @@ def run_continuing_with(
     they cost little more than their own aircraft, where alone each step costs them all
     of numpy's per-call overhead."""
     keys = [(ts, ma, rs) for ts in study.spacings for ma, rs in RUNS]
-    shares = [keys[i::jobs] for i in range(max(jobs, 1))]
+    # This process flies the smallest share, with the extra simulations.
+    shares = [keys[i::jobs] for i in range(max(jobs, 1))][::-1]
     away = [share for share in shares[1:] if share]
     summaries: dict[tuple[float, str, str], dict[str, Any]] = {}
     with ProcessPoolExecutor(max_workers=len(away)) if away else nullcontext() as pool:

@@ -89,9 +89,8 @@ class Figures:
         if copies < 1 or "fork" not in multiprocessing.get_all_start_methods():
             self._taken, self._results = None, None
             return
-        import matplotlib.figure  # noqa: F401  (imported once, here, not in every copy)
-        from matplotlib.backends import backend_agg, backend_pdf  # noqa: F401
-
+        # matplotlib is not imported here first: each copy imports it while this
+        # process goes on (this one imports it when it draws).
         context = multiprocessing.get_context("fork")
         self._taken = context.Value("i", 0)
         self._results = context.Queue()

@@ -11,6 +11,7 @@ What a run produces (:class:`SimulationResult`, its :class:`Event` list) is in
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable, Mapping
 from dataclasses import replace
@@ -40,6 +41,13 @@ from arsim.sim.scenario_run import (
 )
 from arsim.sim.traffic import arrival_flow
 from arsim.wind import wind_from
+
+
+@functools.lru_cache(maxsize=16)
+def _still_air_approach(procedure: Procedure) -> ReferenceTrajectory:
+    """The approach from the procedure's entry fix to the MAPt in still air, built once
+    per procedure (every simulation of a sweep flies it; the reference does not change)."""
+    return ReferenceTrajectory(procedure.approach_from(procedure.entry.name, include_mapt=True))
 
 
 class Simulation:
@@ -113,11 +121,15 @@ class Simulation:
         )
         self.limits = limits or FlightLimits()
         self.until = until
-        approach = self.procedure.approach_from(self.procedure.entry.name, include_mapt=True)
         self.wind = wind_from(sc.wind_speed_mps, sc.wind_from_deg, sc.wind_file)
         """The wind every aircraft flies and ATC predicts with (None: still air)."""
         # In wind a wake minimum's distance takes the time the ground speed gives.
-        self.approach = ReferenceTrajectory(approach, wind=self.wind)
+        approach = self.procedure.approach_from(self.procedure.entry.name, include_mapt=True)
+        self.approach = (
+            _still_air_approach(self.procedure)
+            if self.wind is None
+            else ReferenceTrajectory(approach, wind=self.wind)
+        )
         self.pair_spacing = PairSpacing.of(self.types, sc.spacing_s, sc.wake, self.approach)
         """Each pair's spacing on final, max(Ts, wake minimum); None: Ts for every pair."""
         min_step = None

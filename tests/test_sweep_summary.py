@@ -220,7 +220,7 @@ def test_sensitivity_gives_p_and_n_and_marks_confounded_parameters() -> None:
     assert table.loc["spacing_jitter_s", "p_fuel_saving"] == pytest.approx(expected, rel=1e-9)
 
 
-def test_spearman_p_value_is_scipys_to_the_bit() -> None:
+def test_spearman_rho_and_p_are_scipys_to_the_bit() -> None:
     from scipy.stats import spearmanr
 
     from arsim.sweep.summary import _spearman_p
@@ -232,6 +232,6 @@ def test_spearman_p_value_is_scipys_to_the_bit() -> None:
         if ties:  # ranks averaged over equal values
             x, y = np.round(x, 1), np.round(y, 1)
         rho, p = _spearman_p(pd.Series(x), pd.Series(y))
-        assert p == float(spearmanr(x, y).pvalue)
-        assert rho == pytest.approx(float(spearmanr(x, y).statistic), abs=1e-12)
+        assert (rho, p) == (float(spearmanr(x, y).statistic), float(spearmanr(x, y).pvalue))
+        assert rho == float(pd.Series(x).corr(pd.Series(y), method="spearman"))
     assert _spearman_p(pd.Series([1.0, 2.0, 3.0]), pd.Series([2.0, 4.0, 6.0]))[1] == 0.0

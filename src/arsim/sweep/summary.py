@@ -140,10 +140,10 @@ def _spearman_p(x: pd.Series, y: pd.Series) -> tuple[float, float]:
     """Spearman ρ and its two-sided p-value over rows where both are set; NaN, NaN for
     fewer than 3 rows or a constant.
 
-    The p-value is scipy.stats.spearmanr's, by its steps: the correlation r of the
-    average ranks, t = r sqrt((n - 2) / ((1 + r)(1 - r))), p = 2 P(T > |t|) for Student's
-    T with n - 2 degrees of freedom (scipy.special.stdtr; scipy.stats alone costs about
-    0.6 s to import, a sweep's summary).
+    Both are scipy.stats.spearmanr's (which pandas' ``corr(method="spearman")`` calls),
+    by its steps: ρ the correlation of the average ranks, t = ρ sqrt((n - 2) / ((1 + ρ)(1 -
+    ρ))), p = 2 P(T > |t|) for Student's T with n - 2 degrees of freedom
+    (scipy.special.stdtr): importing scipy.stats costs about 0.4 s, a sweep's summary.
     """
     from scipy.special import stdtr
 
@@ -151,13 +151,12 @@ def _spearman_p(x: pd.Series, y: pd.Series) -> tuple[float, float]:
     x, y = x[both].astype(float), y[both].astype(float)
     if len(x) < 3 or x.nunique() < 2 or y.nunique() < 2:
         return math.nan, math.nan
-    rho = float(x.corr(y, method="spearman"))
     ranked = np.column_stack((x.rank().to_numpy(), y.rank().to_numpy()))  # ties: average
     r = np.corrcoef(ranked, rowvar=False)
     dof = len(x) - 2
     with np.errstate(divide="ignore"):  # r may be 1
         t = r * np.sqrt((dof / ((r + 1.0) * (1.0 - r))).clip(0))
-    return rho, float(2 * stdtr(dof, -np.abs(t))[1, 0])
+    return float(r[1, 0]), float(2 * stdtr(dof, -np.abs(t))[1, 0])
 
 
 def _confounds(df: pd.DataFrame, params: list[str]) -> dict[str, list[str]]:

@@ -261,3 +261,25 @@ def test_relative_paths_of_a_spec_start_from_its_directory(
     rows = run_chunk(spec, expand(spec).iloc[[1]].reset_index(drop=True), base)
     text = {c: serial[c].dtype for c in TEXT_COLUMNS}
     pd.testing.assert_frame_equal(rows.astype(text), serial.iloc[[1]].reset_index(drop=True))
+
+
+def test_ctrl_c_while_summarizing_says_what_is_kept(
+    small_spec: Path,
+    tmp_path: Path,
+    monkeypatch: pytest.MonkeyPatch,
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    import arsim.cli.sweep as command
+
+    def interrupted(results: object, out: Path) -> None:
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(command, "_summarize", interrupted)
+    out = tmp_path / "o"
+    args = ["sweep", "run", str(small_spec), "--out", str(out), "--scheduler", "serial"]
+    assert _cli(args) == 130
+    last = capsys.readouterr().err.strip().splitlines()[-1]
+    assert last == f"interrupted: all cases kept in {out}, not summarized; rerun to summarize"
+    monkeypatch.undo()  # the rerun summarizes what is there
+    assert _cli(args) == 0
+    assert (out / "summary.json").exists()

@@ -78,7 +78,11 @@ def run(
     except SweepInterrupted as stop:
         err.print(str(stop), markup=False)
         raise typer.Exit(130) from None
-    _summarize(results, out)
+    try:
+        _summarize(results, out)
+    except KeyboardInterrupt:  # every case is kept: only the summary is missing
+        err.print(f"interrupted: all cases kept in {out}, not summarized; rerun to summarize")
+        raise typer.Exit(130) from None
 
 
 SWEEP_FILES = ("sweep.json", "summary.json", "summary.md", "sensitivity.csv")

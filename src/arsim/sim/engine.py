@@ -18,7 +18,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from arsim.airspace import Procedure, load_procedure
+from arsim.airspace import Procedure, Waypoint, load_procedure
 from arsim.atc.missed_approach import MissedApproachPolicy
 from arsim.atc.policies import make_policy
 from arsim.atc.separation.wake import PairSpacing
@@ -47,7 +47,12 @@ from arsim.wind import wind_from
 def _still_air_approach(procedure: Procedure) -> ReferenceTrajectory:
     """The approach from the procedure's entry fix to the MAPt in still air, built once
     per procedure (every simulation of a sweep flies it; the reference does not change)."""
-    return ReferenceTrajectory(procedure.approach_from(procedure.entry.name, include_mapt=True))
+    return ReferenceTrajectory(_approach_waypoints(procedure))
+
+
+def _approach_waypoints(procedure: Procedure) -> list[Waypoint]:
+    """The procedure's approach from its entry fix to the threshold, the MAPt included."""
+    return procedure.approach_from(procedure.entry.name, include_mapt=True)
 
 
 class Simulation:
@@ -124,11 +129,10 @@ class Simulation:
         self.wind = wind_from(sc.wind_speed_mps, sc.wind_from_deg, sc.wind_file)
         """The wind every aircraft flies and ATC predicts with (None: still air)."""
         # In wind a wake minimum's distance takes the time the ground speed gives.
-        approach = self.procedure.approach_from(self.procedure.entry.name, include_mapt=True)
         self.approach = (
             _still_air_approach(self.procedure)
             if self.wind is None
-            else ReferenceTrajectory(approach, wind=self.wind)
+            else ReferenceTrajectory(_approach_waypoints(self.procedure), wind=self.wind)
         )
         self.pair_spacing = PairSpacing.of(self.types, sc.spacing_s, sc.wake, self.approach)
         """Each pair's spacing on final, max(Ts, wake minimum); None: Ts for every pair."""

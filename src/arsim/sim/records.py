@@ -201,15 +201,18 @@ class RecordBuffer:
         together on all their records at once, any other rule on its own records."""
         from arsim.atc.ars.trail import TrailMetric, TrailMetrics
 
-        rules: dict[int, TrailRule] = {}  # each rule once, by identity
-        keys, which = [], []  # (set, aircraft) of every rule in force, and its rule
+        distinct: list[TrailRule] = []  # each rule once
+        number: dict[int, int] = {}  # a rule's id -> its place in distinct
+        keys, which = [], []  # (set, aircraft) of every rule in force, and its rule's number
         width = int(i.max()) + 1
         for n, held in enumerate(self._trail_sets):
             for g, rule in held.items():
                 if g < width:
+                    if id(rule) not in number:
+                        number[id(rule)] = len(distinct)
+                        distinct.append(rule)
                     keys.append(n * width + g)
-                    which.append(id(rule))
-                    rules.setdefault(id(rule), rule)
+                    which.append(number[id(rule)])
         if not keys:
             return
         order = np.argsort(keys)
@@ -218,22 +221,19 @@ class RecordBuffer:
         wanted = state[rows].astype(np.int64) * width + i[rows]
         at = np.minimum(np.searchsorted(key_sorted, wanted), key_sorted.size - 1)
         found = key_sorted[at] == wanted
-        rows, rule_of = rows[found], np.asarray(which, dtype=np.int64)[order][at[found]]
-        metric = [k for k, r in rules.items() if type(r) is TrailMetric]
-        ids = np.array(list(rules), dtype=np.int64)
-        slot = np.array([metric.index(k) if k in metric else -1 for k in ids.tolist()])
-        by_id = np.argsort(ids)
-        position = slot[by_id[np.searchsorted(ids[by_id], rule_of)]]  # -1: not a metric
-        placed = position >= 0
-        if placed.any():
-            together = TrailMetrics([rules[k] for k in metric])  # type: ignore[misc]
-            where = rows[placed]
+        rows, rule_of = rows[found], np.asarray(which, dtype=np.intp)[order][at[found]]
+        metrics = [r for r in distinct if type(r) is TrailMetric]
+        slot = np.cumsum([type(r) is TrailMetric for r in distinct]) - 1  # its metric's place
+        is_metric = np.array([type(r) is TrailMetric for r in distinct])[rule_of]
+        if is_metric.any():
+            together = TrailMetrics(metrics)
+            where = rows[is_metric]
             on_final[where], to_threshold[where] = together.along(
-                progress[where], position[placed]
+                progress[where], slot[rule_of[is_metric]]
             )
-        for k in {int(k) for k in rule_of[~placed]}:  # any other rule, on its own records
-            where = rows[~placed][rule_of[~placed] == k]
-            on_final[where], to_threshold[where] = rules[k].along(progress[where], t[where])
+        for k in set(rule_of[~is_metric].tolist()):  # any other rule, on its own records
+            where = rows[~is_metric][rule_of[~is_metric] == k]
+            on_final[where], to_threshold[where] = distinct[k].along(progress[where], t[where])
 
     def split(self, owner: npt.NDArray[np.intp], base: npt.NDArray[np.intp]) -> list[RecordBuffer]:
         """The records of each scenario of a batch, numbered from 0 within it.

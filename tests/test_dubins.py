@@ -372,3 +372,10 @@ def test_a_point_micrometres_dead_ahead_is_not_a_loop_away() -> None:
     for ahead in (1e-6, 1e-5, 1e-4, 1e-3):
         path = path_to_point((0.0, 0.0, 0.0), (0.0, ahead), 721.2258187604817)
         assert path.length == pytest.approx(ahead, abs=tol(path.radius))
+
+
+def test_a_point_ahead_outside_both_circles_is_reached_turn_then_straight() -> None:
+    # 1 cm dead ahead of a 50 m turn: the two-turn word LR (two arcs of 2.9 and 7.1 mm)
+    # is 2e-12 m shorter than the straight through rounding alone (hypothesis found it).
+    path = path_to_point((0.0, 0.0, 0.0), (0.0, 0.01), 50.0)
+    assert path.word[1] == "S" and path.length == pytest.approx(0.01, abs=1e-9)

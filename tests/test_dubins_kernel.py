@@ -28,9 +28,8 @@ TWO_PI = 2.0 * math.pi
 
 def test_the_tolerances_are_the_python_ones() -> None:
     """numba compiles the kernel's constants in: they must be dubins' own."""
-    assert (kernel.FULL_TURN_EPS, kernel.TANGENT_EPS, kernel.COINCIDENT_EPS, kernel.LOOP_EPS) == (
-        dubins._FULL_TURN_EPS, dubins._TANGENT_EPS, dubins._COINCIDENT_EPS, dubins._LOOP_EPS
-    )  # fmt: skip
+    names = ("FULL_TURN_EPS", "TANGENT_EPS", "COINCIDENT_EPS", "LOOP_EPS", "INSIDE_EPS")
+    assert [getattr(kernel, n) for n in names] == [getattr(dubins, "_" + n) for n in names]
     assert kernel.TWO_PI == dubins._TWO_PI
 
 

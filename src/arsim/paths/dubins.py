@@ -44,6 +44,10 @@ _COINCIDENT_EPS = 1e-9
 _LOOP_EPS = 1e-6
 """A turn this close to a full circle (rad) towards a point ahead is that point read
 through rounding (a point micrometres ahead), not a loop."""
+_INSIDE_EPS = 1e-9
+"""A point this close to a turn circle (relative to its radius) counts as inside it: the
+two-turn words are tried only there (outside both circles a turn then a straight is the
+shortest, and a two-turn word can only tie it through rounding)."""
 _SIGN = {"L": -1.0, "R": 1.0}
 
 
@@ -309,6 +313,14 @@ def _turn_straight(start: Pose, px: float, py: float, r: float, sign: float) -> 
     return DubinsPath(start, ("R" if sign > 0 else "L") + "S", (r * t, p), r)
 
 
+def _inside_a_turn_circle(start: Pose, px: float, py: float, r: float) -> bool:
+    """Whether (px, py) is within r (1 + ``_INSIDE_EPS``) of either turn circle's centre."""
+    return any(
+        math.hypot(px - cx, py - cy) < r * (1.0 + _INSIDE_EPS)
+        for cx, cy in (_centre(start, sign, r) for sign in (-1.0, 1.0))
+    )
+
+
 def _turn_turn(start: Pose, px: float, py: float, r: float, sign: float) -> DubinsPath | None:
     """Turn ``sign`` then the other way to end on (px, py); None when no such pair exists."""
     cx0, cy0 = _centre(start, sign, r)
@@ -352,7 +364,7 @@ def path_to_point(
     if _same_point(a, px, py, r):
         return DubinsPath(a, "LS", (0.0, 0.0), r)
     candidates = [_turn_straight(a, px, py, r, s) for s in (-1.0, 1.0)]
-    if not transit_only:
+    if not transit_only and _inside_a_turn_circle(a, px, py, r):
         candidates += [_turn_turn(a, px, py, r, s) for s in (-1.0, 1.0)]
     paths = [c for c in candidates if c is not None]
     return min(paths, key=lambda c: c.length)

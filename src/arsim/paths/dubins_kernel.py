@@ -46,6 +46,7 @@ FULL_TURN_EPS = 1e-12
 TANGENT_EPS = 1e-12
 COINCIDENT_EPS = 1e-9
 LOOP_EPS = 1e-6
+INSIDE_EPS = 1e-9
 SAME_POINT_M = 1e-7
 T27 = 134217729.0  # 2**27 + 1: Veltkamp's splitter
 DBL_MIN = sys.float_info.min
@@ -370,6 +371,17 @@ def turn_turn(x0: float, y0: float, h0: float, px: float, py: float, r: float,
 
 
 @njit(cache=True)
+def _inside_a_turn_circle(x0: float, y0: float, h0: float, px: float, py: float,
+                          r: float) -> bool:  # fmt: skip
+    """dubins._inside_a_turn_circle: (px, py) within r (1 + INSIDE_EPS) of a centre."""
+    for sign in (-1.0, 1.0):
+        cx, cy = _centre(x0, y0, h0, sign, r)
+        if py_hypot(px - cx, py - cy) < r * (1.0 + INSIDE_EPS):
+            return True
+    return False
+
+
+@njit(cache=True)
 def to_point(x0: float, y0: float, h0: float, px: float, py: float, r: float,
              transit_only: bool) -> tuple[int, float, float]:  # fmt: skip
     """Word (index in POINT_WORDS, -1 none) and the two lengths (m) of the shortest path of
@@ -377,7 +389,8 @@ def to_point(x0: float, y0: float, h0: float, px: float, py: float, r: float,
     if _same_point(x0, y0, px, py, r):
         return 0, 0.0, 0.0
     best, a, b = -1, NAN, NAN
-    for word in range(2 if transit_only else 4):
+    words = 2 if transit_only or not _inside_a_turn_circle(x0, y0, h0, px, py, r) else 4
+    for word in range(words):
         sign = -1.0 if word % 2 == 0 else 1.0
         if word < 2:
             s = turn_straight(x0, y0, h0, px, py, r, sign)

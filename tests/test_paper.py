@@ -10,7 +10,7 @@ import pytest
 from arsim.cli import main
 from arsim.experiments.paper import PaperStudy, run_study
 from arsim.performance import Bada3Options
-from arsim.sim import summarize
+from arsim.sim import Simulation, summarize
 
 
 @pytest.fixture(scope="module")
@@ -199,3 +199,18 @@ def test_extra_runs_fly_in_the_continuing_flow_s_batch_as_alone() -> None:
     for a, b in zip(flown, alone, strict=True):
         assert summarize(a) == summarize(b)
         pd.testing.assert_frame_equal(a.records.to_frame(), b.records.to_frame())
+
+
+def test_continuing_outcome_is_what_the_summary_says() -> None:
+    """The continuing flow keeps no records: what its table reads of a run (``outcome``)
+    is what the run's summary gives when the same run keeps them."""
+    from arsim.experiments.continuing import RUNS, ContinuingFlow, outcome
+
+    flow = ContinuingFlow(spacings=(150.0,), horizon_s=900.0)
+    for policy, resequence in RUNS:
+        sc = flow.scenario(150.0, policy, resequence)
+        bare = Simulation(sc, record="none").run()
+        full = summarize(Simulation(sc, record="separation").run())
+        got = outcome(bare)
+        assert got == {k: full.get(k, None) for k in got}, (policy, resequence)
+        assert (got["reinjection"] is not None) == (policy == "ars")

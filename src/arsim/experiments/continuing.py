@@ -20,7 +20,8 @@ import pandas as pd
 
 from arsim.airspace import load_procedure
 from arsim.experiments.study import Study
-from arsim.sim import Batch, Scenario, Simulation, SimulationResult, summarize
+from arsim.sim import Batch, Scenario, Simulation, SimulationResult
+from arsim.sim.summary import reinjection
 
 RUNS = (("conventional", "gap"), ("conventional", "priority"), ("ars", "gap"))
 COLUMNS = [
@@ -56,19 +57,37 @@ class ContinuingFlow(Study):
 
 
 def _simulations(study: ContinuingFlow, keys: list[tuple[float, str, str]]) -> list[Simulation]:
-    """The runs ``keys`` (Ts, policy, resequence), sharing one model and procedure."""
+    """The runs ``keys`` (Ts, policy, resequence), sharing one model and procedure; they
+    keep no records (the table reads passages, clearances and delays, not trajectories)."""
     performance = study.model()
     procedure = load_procedure(study.procedure)
     return [
         Simulation(study.scenario(ts, ma, rs), performance=performance, procedure=procedure,
-                   record="separation")  # what the summary judges separation by
+                   record="none")
         for ts, ma, rs in keys
     ]  # fmt: skip
 
 
-def _summaries(study: ContinuingFlow, keys: list[tuple[float, str, str]]) -> list[dict[str, Any]]:
-    """The summaries of the runs ``keys`` (Ts, policy, resequence), flown as one batch."""
-    return [summarize(res) for res in Batch(_simulations(study, keys)).run()]
+def outcome(result: SimulationResult) -> dict[str, Any]:
+    """What the table reads of a run: MAPt to MAPt (s, kg; None if not flown), the extra
+    holding circuits of its clearance, the delay (s) and extra fuel (kg) it cost the
+    others, and ARS's reinjection (None: not reinjected), as :func:`~arsim.sim.summarize`
+    gives them."""
+    back, missed, c = result.back_at, result.missed_at, result.clearance
+    flown = back is not None and missed is not None
+    return {
+        "mapt_to_mapt_s": back[0] - missed[0] if flown else None,  # type: ignore[index]
+        "mapt_to_mapt_fuel_kg": back[1] - missed[1] if flown else None,  # type: ignore[index]
+        "extra_holding_circuits": None if c is None else c.details.get("extra_holding_circuits"),
+        "delay_to_others_s": float(sum(result.delays.values())),
+        "extra_fuel_others_kg": float(result.delay_fuel_kg),
+        "reinjection": reinjection(result)["reinjection"],
+    }
+
+
+def _outcomes(study: ContinuingFlow, keys: list[tuple[float, str, str]]) -> list[dict[str, Any]]:
+    """The outcomes of the runs ``keys`` (Ts, policy, resequence), flown as one batch."""
+    return [outcome(res) for res in Batch(_simulations(study, keys)).run()]
 
 
 def _shared(sim: Simulation) -> tuple[Any, ...]:
@@ -92,22 +111,22 @@ def run_continuing_with(
     # This process flies the smallest share, with the extra simulations.
     shares = [keys[i::jobs] for i in range(max(jobs, 1))][::-1]
     away = [share for share in shares[1:] if share]
-    summaries: dict[tuple[float, str, str], dict[str, Any]] = {}
+    outcomes: dict[tuple[float, str, str], dict[str, Any]] = {}
     with ProcessPoolExecutor(max_workers=len(away)) if away else nullcontext() as pool:
-        futures = [pool.submit(_summaries, study, share) for share in away] if pool else []
+        futures = [pool.submit(_outcomes, study, share) for share in away] if pool else []
         sims = _simulations(study, shares[0])
         if all(_shared(sims[0]) == _shared(sim) for sim in extra):
             here = Batch([*sims, *extra]).run()
         else:  # another step, mass rule or flight limits than a batch allows: on their own
             here = Batch(sims).run() + Batch(list(extra)).run()
         mine = here[: len(sims)]
-        summaries.update(zip(shares[0], (summarize(res) for res in mine), strict=True))
+        outcomes.update(zip(shares[0], (outcome(res) for res in mine), strict=True))
         for future, share in zip(futures, away, strict=True):
-            summaries.update(zip(share, future.result(), strict=True))
-    out = summaries
+            outcomes.update(zip(share, future.result(), strict=True))
+
     rows = []
     for ts in study.spacings:
-        gap, prio, ars = (out[(ts, ma, rs)] for ma, rs in RUNS)
+        gap, prio, ars = (outcomes[(ts, ma, rs)] for ma, rs in RUNS)
         feasible = ars["reinjection"] is not None
         ars_fuel = ars["mapt_to_mapt_fuel_kg"] if feasible else math.nan
         prio_cost = prio["mapt_to_mapt_fuel_kg"] + prio["extra_fuel_others_kg"]

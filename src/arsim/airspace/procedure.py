@@ -30,6 +30,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, replace
 from pathlib import Path
 from types import MappingProxyType
+from typing import Any
 
 from arsim import specfile
 from arsim.airspace import flyable
@@ -112,6 +113,13 @@ class Procedure:
         """Approach fix from which arrivals are sequenced in trail by time (default the FAP)."""
         self.missed_approach = self._missed_approach(spec, source)
         flyable.check_flyable(self, spec)
+
+    def __getstate__(self) -> dict[str, Any]:
+        """Pickled with ``waypoints`` as a plain dict (a read-only view does not pickle)."""
+        return {**self.__dict__, "waypoints": dict(self.waypoints)}
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__dict__.update(state, waypoints=MappingProxyType(state["waypoints"]))
 
     # --- the sequences ------------------------------------------------------------------
 

@@ -14,7 +14,9 @@ array then faults in zeroed 2 MiB pages, a fifth of a sweep's CPU time.
 from __future__ import annotations
 
 import os
+import signal
 import sys
+from typing import Any
 
 os.environ.setdefault("NUMPY_MADVISE_HUGEPAGE", "0")
 
@@ -64,6 +66,8 @@ def main(argv: list[str] | None = None) -> None:
         if arg == "" or (arg.startswith("--") and arg.endswith("=") and "=" not in arg[:-1]):
             name = arg[:-1] if arg else (args[i - 1] if i and args[i - 1].startswith("-") else "")
             fail(f"{name or 'argument ' + str(i + 1)}: must not be empty")
+    if signal.getsignal(signal.SIGINT) is signal.default_int_handler:
+        signal.signal(signal.SIGINT, _interrupt)
     try:
         code = app(args=args, prog_name="arsim", standalone_mode=False)
     except ArsimUserError as exc:
@@ -71,6 +75,8 @@ def main(argv: list[str] | None = None) -> None:
     except KeyboardInterrupt:
         sys.exit(130)
     except Exception as exc:
+        if _interrupted:  # a Ctrl-C that a library turned into its own error
+            sys.exit(130)
         # typer's usage errors (click's UsageError, vendored in recent typer) carry
         # exit_code 2 and format_message(); print them in one line like our own errors.
         if getattr(exc, "exit_code", None) != 2 or not hasattr(exc, "format_message"):
@@ -81,6 +87,18 @@ def main(argv: list[str] | None = None) -> None:
         command = ctx.command_path if ctx is not None else "arsim"
         fail(f"{command}: {exc.format_message()}")
     sys.exit(code if isinstance(code, int) else 0)
+
+
+_interrupted = False
+"""Whether this process has had a Ctrl-C."""
+
+
+def _interrupt(signum: int, frame: Any) -> None:
+    """SIGINT: KeyboardInterrupt, as Python's own handler, remembered (an import that it
+    interrupts may raise ImportError instead, as numba's compiled modules do)."""
+    global _interrupted
+    _interrupted = True
+    raise KeyboardInterrupt
 
 
 def _as_flags(exc: ArsimUserError, args: list[str]) -> str:

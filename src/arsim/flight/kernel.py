@@ -27,6 +27,7 @@ from numba import njit
 
 from arsim.arrays import BoolArray, FloatArray, IntArray
 from arsim.flight import layout as ly
+from arsim.interrupts import first_call_held
 from arsim.performance import kernel_models as km
 from arsim.units import G0
 
@@ -63,10 +64,11 @@ def step(
 
 
 def _kernel() -> Any:
-    """The compiled kernel (compiled, or loaded from numba's cache, at the first call)."""
+    """The compiled kernel (compiled, or loaded from numba's cache, at the first call, with
+    Ctrl-C held: :func:`~arsim.interrupts.first_call_held`)."""
     global _compiled
     if _compiled is None:
-        _compiled = _build(_FINGERPRINT)
+        _compiled = first_call_held(_build(_FINGERPRINT))
     return _compiled
 
 

@@ -19,13 +19,14 @@ from __future__ import annotations
 import math
 import os
 from collections.abc import Sequence
-from types import ModuleType
+from types import SimpleNamespace
 from typing import TYPE_CHECKING
 
 import numpy as np
 
 from arsim.arrays import FloatArray
 from arsim.errors import InputRangeError
+from arsim.interrupts import first_call_held
 from arsim.paths.dubins import (
     NOMINAL_BANK,
     POINT_WORDS,
@@ -171,16 +172,19 @@ def _compiled(compiled: bool | None) -> bool:
     return COMPILED if compiled is None else compiled
 
 
-_KERNEL: ModuleType | None = None
+_KERNEL: SimpleNamespace | None = None
 
 
-def _kernel() -> ModuleType:
-    """:mod:`arsim.paths.dubins_kernel`, imported (with numba) at the first use."""
+def _kernel() -> SimpleNamespace:
+    """The entry points of :mod:`arsim.paths.dubins_kernel`, imported (with numba) at the
+    first use; each loads with Ctrl-C held (:func:`~arsim.interrupts.first_call_held`)."""
     global _KERNEL
     if _KERNEL is None:
-        from arsim.paths import dubins_kernel
+        from arsim.paths import dubins_kernel as k
 
-        _KERNEL = dubins_kernel
+        _KERNEL = SimpleNamespace(
+            legs=first_call_held(k.legs), route_duration=first_call_held(k.route_duration)
+        )
     return _KERNEL
 
 

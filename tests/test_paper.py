@@ -1,7 +1,12 @@
 """``arsim paper`` on a reduced study: the files, and the invariants of the savings."""
 
 import math
+import os
 import shutil
+import signal
+import subprocess
+import sys
+import time
 from pathlib import Path
 
 import pandas as pd
@@ -214,3 +219,48 @@ def test_continuing_outcome_is_what_the_summary_says() -> None:
         got = outcome(bare)
         assert got == {k: full.get(k, None) for k in got}, (policy, resequence)
         assert (got["reinjection"] is not None) == (policy == "ars")
+
+
+def _session(leader: int) -> list[int]:
+    """The other processes of the session ``leader`` leads (its forked copies and workers)."""
+    pids = []
+    for entry in Path("/proc").iterdir():
+        try:
+            pid = int(entry.name) if entry.name.isdigit() else leader
+            if pid != leader and os.getsid(pid) == leader:
+                pids.append(pid)
+        except OSError:
+            continue
+    return pids
+
+
+@pytest.mark.skipif(not Path("/proc").is_dir(), reason="reads /proc")
+def test_ctrl_c_to_the_process_group_stops_paper_in_one_line(tmp_path: Path) -> None:
+    """A terminal's Ctrl-C reaches the command, its figure copy and its workers at once:
+    the command says so in one line, exits 130 and leaves no process and no output."""
+    out = tmp_path / "out"
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "arsim", "paper", "--out", str(out), "--jobs", "2"],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),  # see test_hostile_sweep
+    )  # fmt: skip
+    try:
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline and proc.poll() is None and len(_session(proc.pid)) < 2:
+            time.sleep(0.05)  # the figure copy and the study's worker are up
+        time.sleep(0.3)
+        assert proc.poll() is None, proc.communicate()
+        os.killpg(proc.pid, signal.SIGINT)
+        _, err = proc.communicate(timeout=30)
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait()
+    assert proc.returncode == 130, err
+    lines = [ln for ln in err.splitlines() if ln.strip() and not ln.startswith("arsim paper (")]
+    assert lines == ["arsim paper: interrupted; nothing written"], err
+    assert not out.exists()
+    deadline = time.monotonic() + 10
+    while _session(proc.pid) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert not _session(proc.pid)

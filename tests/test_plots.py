@@ -81,14 +81,36 @@ def test_figures_drawn_while_this_process_works_are_written_only_at_save(tmp_pat
 
     from arsim.plots.figure import Figures, save_figures
 
-    builders = {f"fig{n}": partial(_line_figure, n + 2) for n in range(4)}
-    drawing = Figures(builders, copies=1)  # a copy starts drawing at once
     out = tmp_path / "out"
-    assert not out.exists()  # nothing written before save
-    out.mkdir()
-    paths = drawing.save(out, {"late": partial(_line_figure, 9)})  # one known only now
-    assert [p.name for p in paths[-2:]] == ["late.png", "late.pdf"]
+    with Figures(copies=1) as drawing:  # the copy starts before any figure is known
+        for n in range(4):
+            drawing.draw(f"fig{n}", _line_figure, n + 2)
+        drawing.draw("here", lambda: _line_figure(7))  # does not pickle: drawn here
+        drawing.draw("late", _line_figure, 9)
+        assert not out.exists()  # nothing written before save
+        out.mkdir()
+        paths = drawing.save(out)
+    names = [*(f"fig{n}" for n in range(4)), "here", "late"]
+    assert [p.name for p in paths] == [f"{n}.{ext}" for n in names for ext in ("png", "pdf")]
     (tmp_path / "turn").mkdir()
-    alone = save_figures({**builders, "late": partial(_line_figure, 9)}, tmp_path / "turn")
+    builders = {f"fig{n}": partial(_line_figure, n + 2) for n in range(4)}
+    builders |= {"here": partial(_line_figure, 7), "late": partial(_line_figure, 9)}
+    alone = save_figures(builders, tmp_path / "turn")
     for a, b in zip(alone, paths, strict=True):
         assert a.name == b.name and (a.suffix == ".pdf" or a.read_bytes() == b.read_bytes())
+
+
+def test_figure_copies_end_with_the_block_that_fails(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    import multiprocessing
+
+    import pytest
+
+    from arsim.plots.figure import Figures
+
+    with pytest.raises(KeyboardInterrupt), Figures(copies=2) as drawing:
+        copies = list(drawing._copies)
+        assert copies and all(c.is_alive() for c in copies)
+        drawing.draw("fig", _line_figure, 3)
+        raise KeyboardInterrupt  # what a Ctrl-C raises here
+    assert not any(c.is_alive() for c in copies)
+    assert not [c for c in multiprocessing.active_children() if c in copies]

@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import replace
-from functools import partial
 from pathlib import Path
-from typing import Annotated, Any
+from typing import Annotated
 
 import typer
 from rich.console import Console
@@ -26,6 +26,9 @@ MAX_PAPER_K = 50
 """Largest --max-aircraft-to-gap (the paper's study stops at 8)."""
 PAPER_FILES = ("savings.csv", "continuing_flow.csv", "report.md")
 PROCEDURES = ("conventional", "ars")
+FIGURE_COPIES = 3
+"""Most processes drawing the figures besides this one (the study has seven figures, the
+slowest a second: more copies would mostly import matplotlib)."""
 
 
 def _spacings(text: str) -> tuple[float, ...]:
@@ -99,60 +102,64 @@ def paper(
     models = options.models_with(_models(performance), bada_dir=bada_dir)
     for model in models:  # a bad model, aircraft or directory fails here, at once
         load_performance(model, aircraft)
-    results = {}
-    start = time.perf_counter()
-    for model in models:
-        study = PaperStudy(
-            spacings=ts,
-            max_aircraft_to_gap=max_aircraft_to_gap,
-            aircraft=aircraft,
-            performance=model,
-            go_around=go_around,
+    # Figure copies start now: they import matplotlib while the study runs.
+    with Figures(min(jobs - 1, FIGURE_COPIES)) as drawing, _interrupted(out, err):
+        results = {}
+        start = time.perf_counter()
+        for model in models:
+            study = PaperStudy(
+                spacings=ts,
+                max_aircraft_to_gap=max_aircraft_to_gap,
+                aircraft=aircraft,
+                performance=model,
+                go_around=go_around,
+            )
+            with progress_lines(f"arsim paper ({model.model})", "cases", err) as progress:
+                progress(0, len(ts) * (max_aircraft_to_gap + 1))
+                table, example = run_study(study, jobs=jobs, progress=progress)
+            results[model.model] = (study, table.assign(performance=model.model), example)
+        study, table, example = results[models[0].model]
+        others = {m.model: results[m.model][1] for m in models[1:]}
+        # drawn by the copies while the flow flies, the slowest first
+        drawing.draw(
+            "instant_comparison", figures.instant_comparison, example.conventional, example.ars
         )
-        with progress_lines(f"arsim paper ({model.model})", "cases", err) as progress:
-            progress(0, len(ts) * (max_aircraft_to_gap + 1))
-            table, example = run_study(study, jobs=jobs, progress=progress)
-        results[model.model] = (study, table.assign(performance=model.model), example)
-    study, table, example = results[models[0].model]
-    others = {m.model: results[m.model][1] for m in models[1:]}
-    figs: dict[str, Callable[[], Any]] = {  # the slowest first
-        "instant_comparison": lambda: figures.instant_comparison(example.conventional, example.ars),
-        "conventional_top": lambda: maneuver_figure(example.conventional),
-        "approach_3d": lambda: figures.approach_3d(example.conventional),
-        "ars_top": lambda: maneuver_figure(example.ars),
-        "fuel_savings": lambda: figures.savings(table, "fuel_saving", "Fuel savings"),
-        "time_savings": lambda: figures.savings(table, "time_saving", "Time savings"),
-    }
-    for name, other in others.items():
-        for col, title in (("time_saving", "Time savings"), ("fuel_saving", "Fuel savings")):
-            figs[f"{col}s_{name}"] = partial(figures.savings, other, col, title)
-    drawing = Figures(figs, jobs - 1)  # drawn by copies of this process while the flow flies
-    flip = "linear" if go_around == "performance" else "performance"
-    flipped = replace(study, go_around=flip)
-    shared = flipped.model()
-    other_sims = [flipped.simulation(*EXAMPLE, m, performance=shared) for m in PROCEDURES]
-    continuing, other_runs = run_continuing_with(
-        ContinuingFlow(
-            spacings=ts, aircraft=aircraft, performance=models[0], go_around=go_around,
-        ),
-        jobs=jobs,
-        extra=other_sims,  # the worked example with the other go-around: in the same batch
-    )  # fmt: skip
-    other_example = Example(*other_runs)
-    wall = time.perf_counter() - start
+        drawing.draw("conventional_top", maneuver_figure, example.conventional)
+        drawing.draw("approach_3d", figures.approach_3d, example.conventional)
+        drawing.draw("ars_top", maneuver_figure, example.ars)
+        drawing.draw("fuel_savings", figures.savings, table, "fuel_saving", "Fuel savings")
+        drawing.draw("time_savings", figures.savings, table, "time_saving", "Time savings")
+        for name, other in others.items():
+            for col, title in (("time_saving", "Time savings"), ("fuel_saving", "Fuel savings")):
+                drawing.draw(f"{col}s_{name}", figures.savings, other, col, title)
+        flip = "linear" if go_around == "performance" else "performance"
+        flipped = replace(study, go_around=flip)
+        shared = flipped.model()
+        other_sims = [flipped.simulation(*EXAMPLE, m, performance=shared) for m in PROCEDURES]
+        continuing, other_runs = run_continuing_with(
+            ContinuingFlow(
+                spacings=ts, aircraft=aircraft, performance=models[0], go_around=go_around,
+            ),
+            jobs=jobs,
+            extra=other_sims,  # the worked example with the other go-around: in the same batch
+        )  # fmt: skip
+        other_example = Example(*other_runs)
+        drawing.draw("continuing_flow", figures.continuing_flow, continuing)
+        wall = time.perf_counter() - start
 
-    out.mkdir(parents=True, exist_ok=True)
-    everything = pd.concat([results[m.model][1] for m in models], ignore_index=True)
-    atomic_write(out / "savings.csv", lambda fh: everything.to_csv(fh, index=False))
-    atomic_write(out / "continuing_flow.csv", lambda fh: continuing.to_csv(fh, index=False))
-    written = [out / "savings.csv", out / "continuing_flow.csv"]
-    written += drawing.save(out, {"continuing_flow": lambda: figures.continuing_flow(continuing)})
-    for name, run in (("conventional", example.conventional), ("ars", example.ars)):
-        run_dir = out / f"example-{name}"
-        write_outputs(run, run_dir)
-        written += [run_dir / "trajectories.parquet", run_dir / "summary.json"]
-    text = report(study, table, example, wall, others, (flip, other_example), continuing)
-    atomic_write_bytes(out / "report.md", text.encode())
+        out.mkdir(parents=True, exist_ok=True)
+        everything = pd.concat([results[m.model][1] for m in models], ignore_index=True)
+        atomic_write(out / "savings.csv", lambda fh: everything.to_csv(fh, index=False))
+        atomic_write(out / "continuing_flow.csv", lambda fh: continuing.to_csv(fh, index=False))
+        examples = []  # written while the copies finish the figures
+        for name, run in (("conventional", example.conventional), ("ars", example.ars)):
+            run_dir = out / f"example-{name}"
+            write_outputs(run, run_dir)
+            examples += [run_dir / "trajectories.parquet", run_dir / "summary.json"]
+        text = report(study, table, example, wall, others, (flip, other_example), continuing)
+        atomic_write_bytes(out / "report.md", text.encode())
+        figure_files = drawing.save(out)
+    written = [out / "savings.csv", out / "continuing_flow.csv", *figure_files, *examples]
     written.append(out / "report.md")
 
     con = Console()
@@ -176,6 +183,19 @@ def paper(
         mark = {True: "agrees", False: "differs", None: "not comparable"}[claim["agrees"]]
         con.print(f"{claim['claim']}: paper {claim['paper']}, arsim {claim['arsim']} ({mark})")
     con.print(f"wrote {len(written)} files to {out} in {wall:.0f} s; see {out / 'report.md'}")
+
+
+@contextmanager
+def _interrupted(out: Path, err: Console) -> Iterator[None]:
+    """A Ctrl-C said in one line: what of ``out`` is written (nothing before the end)."""
+    before = set(out.iterdir()) if out.is_dir() else set()
+    try:
+        yield
+    except KeyboardInterrupt:
+        new = set(out.iterdir()) - before if out.is_dir() else set()
+        left = f"{len(new)} of its files written to {out}" if new else "nothing written"
+        err.print(f"arsim paper: interrupted; {left}", markup=False, highlight=False)
+        raise
 
 
 def _pct(fraction: float) -> str:

@@ -11,14 +11,13 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from concurrent.futures import ProcessPoolExecutor
-from contextlib import nullcontext
 from dataclasses import dataclass
 from typing import Any
 
 import pandas as pd
 
 from arsim.airspace import load_procedure
+from arsim.children import process_pool
 from arsim.experiments.study import Study
 from arsim.sim import Batch, Scenario, Simulation, SimulationResult
 from arsim.sim.summary import reinjection
@@ -112,7 +111,7 @@ def run_continuing_with(
     shares = [keys[i::jobs] for i in range(max(jobs, 1))][::-1]
     away = [share for share in shares[1:] if share]
     outcomes: dict[tuple[float, str, str], dict[str, Any]] = {}
-    with ProcessPoolExecutor(max_workers=len(away)) if away else nullcontext() as pool:
+    with process_pool(len(away)) as pool:
         futures = [pool.submit(_outcomes, study, share) for share in away] if pool else []
         sims = _simulations(study, shares[0])
         if all(_shared(sims[0]) == _shared(sim) for sim in extra):

@@ -9,7 +9,6 @@ infeasible with its reason). Time and fuel are measured MAPt to MAPt, as in the 
 from __future__ import annotations
 
 from collections.abc import Callable
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field, replace
 from typing import Any
 
@@ -17,6 +16,7 @@ import pandas as pd
 
 from arsim.airspace import Procedure, load_procedure
 from arsim.atc.ars import AircraftReinjectionSystem, ArsSettings
+from arsim.children import process_pool
 from arsim.experiments.outcomes import (
     SAVINGS_COLUMNS,
     ars_outcome,
@@ -116,13 +116,10 @@ Run = tuple[float, int | None]
 """One run of the study: (Ts, k) of an ARS run, (Ts, None) of the conventional one."""
 
 
-def _fly(
-    study: PaperStudy,
-    runs: list[Run],
-    progress: Callable[[int, int], None] | None = None,
-    keep: tuple[Run, ...] = (),
-) -> list[SimulationResult]:
-    """The runs, flown together in one batch (one performance model, one procedure).
+def _simulations(
+    study: PaperStudy, runs: list[Run], keep: tuple[Run, ...] = ()
+) -> list[Simulation]:
+    """The runs, ready to fly together in one batch (one performance model, one procedure).
 
     Only the runs in ``keep`` record their trajectories; of the others, an ARS run keeps
     what the separation monitor reads (its outcome counts conflicts), a conventional
@@ -134,7 +131,7 @@ def _fly(
     def record(run: Run) -> str:
         return "all" if run in keep else "none" if run[1] is None else "separation"
 
-    sims = [
+    return [
         study.simulation(ts, EXAMPLE[1], "conventional", performance=performance,
                          procedure=procedure, record=record((ts, k)))
         if k is None
@@ -142,14 +139,13 @@ def _fly(
                               procedure=procedure, record=record((ts, k)))
         for ts, k in runs
     ]  # fmt: skip
-    return Batch(sims).run(progress)
 
 
 def _outcomes(study: PaperStudy, runs: list[Run]) -> list[dict[str, Any]]:
     """What the study keeps of each run (what crosses a process boundary)."""
     return [
         conventional_outcome(res) if k is None else ars_outcome(res)
-        for (_, k), res in zip(runs, _fly(study, runs), strict=True)
+        for (_, k), res in zip(runs, Batch(_simulations(study, runs)).run(), strict=True)
     ]
 
 
@@ -174,11 +170,12 @@ def run_study(
     here = [r for r in shares[0] if r not in example_runs] + example_runs
     total = len(runs) + sum(r not in runs for r in example_runs)
     outcomes: dict[Run, dict[str, Any]] = {}
-    pool = ProcessPoolExecutor(max_workers=jobs - 1) if jobs > 1 else None
-    try:
+    # Built before the pool starts: the compiled kernels they load are the workers' too.
+    sims = _simulations(study, here, keep=tuple(example_runs))
+    with process_pool(len(away)) as pool:
         futures = [pool.submit(_outcomes, study, share) for share in away] if pool else []
         mine = None if progress is None else (lambda done, _: progress(done, total))
-        results = _fly(study, here, mine, keep=tuple(example_runs))
+        results = Batch(sims).run(mine)
         for run, res in zip(here, results, strict=True):
             outcomes[run] = conventional_outcome(res) if run[1] is None else ars_outcome(res)
         done = len(here)
@@ -187,9 +184,6 @@ def run_study(
             done += len(share)
             if progress:
                 progress(done, total)
-    finally:
-        if pool is not None:
-            pool.shutdown(cancel_futures=True)
     rows = [case_row(ts, k, outcomes[(ts, None)], outcomes[(ts, k)]) for ts, k in cases]
     example = Example(results[here.index(example_runs[0])], results[here.index(example_runs[1])])
     return pd.DataFrame(rows, columns=COLUMNS), example

@@ -9,18 +9,25 @@ from __future__ import annotations
 
 import io
 import multiprocessing
+import pickle
 import queue
 from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import IO, Any
 
 from arsim.atomic import atomic_write, atomic_write_bytes
+from arsim.children import end
+from arsim.interrupts import ignore_interrupts, interrupts_held
 
 FORMATS = {".png": "png", ".pdf": "pdf", ".svg": "svg"}
 """Figure file formats by suffix."""
 
 DPI = 130
 """Resolution of raster figures, dots per inch."""
+
+HELP_FROM = 2
+"""Figures waiting for a copy from which the process that sent them draws too (one
+costs less than its import of matplotlib)."""
 
 
 def new_figure(**kwargs: Any) -> Any:
@@ -63,85 +70,136 @@ def _write(out_stem: Path, files: tuple[bytes, bytes]) -> list[Path]:
 
 
 def save_figures(builders: Mapping[str, Callable[[], Any]], out: Path, jobs: int = 1) -> list[Path]:
-    """Build each figure (``builders[name]()``) and write it to ``out``/name.png and .pdf,
-    on ``jobs`` processes (see :class:`Figures`). The files, in that order, .png then .pdf."""
-    figures = Figures(builders, jobs - 1)
-    return figures.save(out)
+    """Build each figure (``builders[name]()``, a callable that pickles, as a partial of a
+    module's function does) and write it to ``out``/name.png and .pdf, on ``jobs``
+    processes (see :class:`Figures`). The files, in that order, .png then .pdf."""
+    with Figures(jobs - 1) as figures:
+        for name, build in builders.items():
+            figures.draw(name, build)
+        return figures.save(out)
 
 
 class Figures:
-    """Figures drawn by ``copies`` forked copies of this process while it goes on with
-    other work: they inherit the builders and their data (nothing is pickled), each takes
-    the next figure in the order given (put the slowest first) and sends back its bytes;
-    :meth:`save` draws here the ones no copy took, and those given to it, then writes
-    every file. Nothing is written before :meth:`save`, so a run that fails on the way
-    leaves no figure of it behind.
+    """Figures drawn by ``copies`` forked copies of this process while it goes on.
 
-    Where fork is not available, or a copy fails, the figures are drawn here, in turn (so
-    the error of a figure that cannot be drawn is raised here).
+    Start it early: each copy imports matplotlib at once, while this process works, then
+    draws the figures :meth:`draw` sends it (a function of the module that draws it, and
+    its arguments, pickled), in the order sent (send the slowest first), and sends back
+    their bytes. :meth:`save` writes every file; nothing is written before it, so a run
+    that fails on the way leaves no figure of it behind.
+
+    Where fork is not available, or a figure's function or arguments do not pickle, or a
+    copy fails to draw it, the figure is drawn here, at :meth:`save` (so the error of a
+    figure that cannot be drawn is raised here). The copies leave Ctrl-C to this process;
+    leaving the ``with`` block on an exception ends them.
     """
 
-    def __init__(self, builders: Mapping[str, Callable[[], Any]], copies: int = 1):
-        self.builders = dict(builders)
-        names = list(self.builders)
-        copies = min(copies, len(names) - 1)
+    def __init__(self, copies: int = 1):
+        self._names: list[str] = []
+        self._sent = 0
+        self._here: dict[str, tuple[Callable[..., Any], tuple[Any, ...]]] = {}
         self._copies: list[Any] = []
+        self._jobs: Any = None
+        self._results: Any = None
         if copies < 1 or "fork" not in multiprocessing.get_all_start_methods():
-            self._taken, self._results = None, None
             return
-        # matplotlib is not imported here first: each copy imports it while this
-        # process goes on (this one imports it when it draws).
         context = multiprocessing.get_context("fork")
-        self._taken = context.Value("i", 0)
-        self._results = context.Queue()
-        self._copies = [context.Process(target=self._work, daemon=True) for _ in range(copies)]
-        for copy in self._copies:
-            copy.start()
+        self._jobs, self._results = context.Queue(), context.Queue()
+        with interrupts_held():
+            self._copies = [
+                context.Process(target=_work, args=(self._jobs, self._results), daemon=True)
+                for _ in range(copies)
+            ]
+            for copy in self._copies:
+                copy.start()
 
-    def _next(self) -> int:
-        """The index of the next figure no process has taken (len(builders): none left)."""
-        if self._taken is None:
-            return len(self.builders)
-        with self._taken.get_lock():
-            i = int(self._taken.value)
-            self._taken.value = i + 1
-        return i
+    def __enter__(self) -> Figures:
+        return self
 
-    def _work(self) -> None:  # in a copy
-        names = list(self.builders)
-        while (i := self._next()) < len(names):
-            assert self._results is not None
-            self._results.put((names[i], rendered(self.builders[names[i]]())))
+    def __exit__(self, kind: Any, *_: Any) -> None:
+        if kind is not None and self._copies:
+            for pipe in (self._jobs, self._results):  # exit without flushing them
+                pipe.cancel_join_thread()
+            end(self._copies)
 
-    def save(
-        self, out: Path, more: Mapping[str, Callable[[], Any]] | None = None
-    ) -> list[Path]:
-        """Draw what is left here and write every figure (those of ``more`` last) to
-        ``out``/name.png and .pdf; the paths, in the builders' order."""
-        names = list(self.builders)
-        done: dict[str, tuple[bytes, bytes]] = {}
-        while (i := self._next()) < len(names):
-            done[names[i]] = rendered(self.builders[names[i]]())
-        for name, build in (more or {}).items():
-            done[name] = rendered(build())
-        done.update(self._collect(len(names) + len(more or {}) - len(done)))
-        for name in names:  # what a failed copy had taken
-            if name not in done:
-                done[name] = rendered(self.builders[name]())
-        return [path for name in [*names, *(more or {})] for path in _write(out / name, done[name])]
-
-    def _collect(self, expected: int) -> dict[str, tuple[bytes, bytes]]:
-        """The figures the copies drew, until they are all in or every copy has ended."""
-        got: dict[str, tuple[bytes, bytes]] = {}
-        if self._results is None:
-            return got
-        while len(got) < expected:
+    def draw(self, name: str, build: Callable[..., Any], *args: Any) -> None:
+        """Draw ``build(*args)`` (a matplotlib Figure) as figure ``name``, in a copy."""
+        self._names.append(name)
+        self._here[name] = (build, args)
+        if self._jobs is not None:
             try:
-                name, files = self._results.get(timeout=0.05)
-                got[name] = files
-            except queue.Empty:
-                if not any(copy.is_alive() for copy in self._copies) and self._results.empty():
-                    break
+                job = pickle.dumps((name, build, args), protocol=pickle.HIGHEST_PROTOCOL)
+            except (pickle.PicklingError, TypeError, AttributeError):
+                return  # drawn here, at save
+            self._jobs.put(job)
+            self._sent += 1
+
+    def save(self, out: Path) -> list[Path]:
+        """Write every figure to ``out``/name.png and .pdf, in the order drawn; the paths."""
+        drawn = self._collect()
+        done: dict[str, tuple[bytes, bytes]] = {}
+        for name in self._names:  # those not sent, or a copy could not draw, drawn here
+            files = drawn.get(name)
+            if files is None:
+                build, args = self._here[name]
+                files = rendered(build(*args))
+            done[name] = files
+        return [path for name in self._names for path in _write(out / name, done[name])]
+
+    def _collect(self) -> dict[str, tuple[bytes, bytes] | None]:
+        """The figures the copies drew (None: failed there), until each has stopped; this
+        process draws too while ``HELP_FROM`` or more wait that no copy has begun."""
+        got: dict[str, tuple[bytes, bytes] | None] = {}
+        if not self._copies:
+            return got
+        for _ in self._copies:
+            self._jobs.put(None)  # after the figures: stop
+        while self._sent - len(self._take(got)) - len(self._copies) >= HELP_FROM:
+            job = self._jobs.get()
+            if job is None:  # none left: the stop was a copy's
+                self._jobs.put(None)
+                break
+            name, build, args = pickle.loads(job)
+            got[name] = rendered(build(*args))
+        while any(copy.is_alive() for copy in self._copies) or not self._results.empty():
+            self._take(got, timeout=0.05)
         for copy in self._copies:
             copy.join()
         return got
+
+    def _take(
+        self, got: dict[str, tuple[bytes, bytes] | None], timeout: float = 0.0
+    ) -> dict[str, tuple[bytes, bytes] | None]:
+        """``got`` with the figures the copies have sent back so far (waiting ``timeout``
+        s for the first)."""
+        try:
+            while True:
+                name, files = self._results.get(timeout=timeout) if timeout else (
+                    self._results.get_nowait()
+                )
+                got[name] = files
+                timeout = 0.0
+        except queue.Empty:
+            return got
+
+
+def _work(jobs: Any, results: Any) -> None:  # in a copy
+    ignore_interrupts()
+    import matplotlib.figure  # noqa: F401  (imported while the parent works)
+
+    parent = multiprocessing.parent_process()
+    while True:
+        try:
+            job = jobs.get(timeout=0.5)
+        except queue.Empty:
+            if parent is not None and not parent.is_alive():
+                return  # the parent was killed
+            continue
+        if job is None:
+            return
+        name, build, args = pickle.loads(job)
+        try:
+            files: tuple[bytes, bytes] | None = rendered(build(*args))
+        except Exception:  # drawn again by the parent, which raises the error
+            files = None
+        results.put((name, files))

@@ -164,6 +164,30 @@ def test_climbs_and_fuel_of_all_candidates_together_are_each_alone_to_the_bit() 
     assert predicted_fuels(ctx, [], []) == []
 
 
+def test_the_flow_sampled_once_predicts_what_each_plan_sampled_alone_does() -> None:
+    """The flow's predicted trajectories are sampled once per missed approach, to the
+    latest end asked for: each candidate's check is, to the bit, its check alone."""
+    from arsim.atc.ars.candidates import built
+    from arsim.atc.ars.planner import _remaining
+    from arsim.atc.ars.prediction import PredictedFlow, predicted_separation
+    from arsim.atc.ars.trail import TrailMetric
+
+    for ts, k in ((90.0, 4), (60.0, 4)):  # a separated plan, and conflicts
+        ctx = context(ts, k)
+        system = ars(k)
+        gap = system.find_gaps(ctx)[0]
+        cands = built(ctx, gap.ghost, _timed(system, ctx, gap), system.settings)
+        cands.sort(key=lambda b: -b[2].t_end)  # the latest first: later ones are cut from it
+        flow = PredictedFlow(ctx)
+        for timed, _, ref in cands[:6] + cands[-6:]:
+            trail = TrailMetric.of(ref, gap.ghost, _remaining(ctx), timed.maneuver)
+            shared, alone = flow.rows(ref.t_end), PredictedFlow(ctx).rows(ref.t_end)
+            assert all(np.array_equal(a, b) for a, b in zip(shared, alone, strict=True))
+            assert all(a.dtype == b.dtype for a, b in zip(shared, alone, strict=True))
+            got = predicted_separation(ctx, ref, trail, flow)
+            assert repr(got) == repr(predicted_separation(ctx, ref, trail))
+
+
 def test_traffic_on_one_side_makes_the_other_side_chosen() -> None:
     free = ars(4).clearance(context(120.0, 4))
     side = free.details["side"]

@@ -31,7 +31,7 @@ from arsim.atc.ars import gaps as gap_search
 from arsim.atc.ars.candidates import Timed, built
 from arsim.atc.ars.gaps import Gap
 from arsim.atc.ars.maneuver import JoinPoint, Maneuver, Start, family
-from arsim.atc.ars.prediction import predicted_separation
+from arsim.atc.ars.prediction import PredictedFlow, predicted_separation
 from arsim.atc.ars.settings import ArsSettings
 from arsim.atc.ars.trail import TrailMetric
 from arsim.atc.decision import Infeasible, binding
@@ -108,9 +108,10 @@ class AircraftReinjectionSystem:
             findings.append(
                 Infeasible("no_gap", "gap", None, "", f"no {kind}gap of 2 Ts behind the aircraft")
             )
+        flow = PredictedFlow(ctx)  # sampled once for the plans of every gap
         for gap in gaps:
             refusal = gap_search.check_gap(ctx, gap, self.settings)
-            outcome = refusal or self.plan(ctx, gap)
+            outcome = refusal or self.plan(ctx, gap, flow)
             if isinstance(outcome, Plan):
                 return self._clearance(ctx, outcome)
             findings.append(outcome)
@@ -133,8 +134,11 @@ class AircraftReinjectionSystem:
 
     # -- planning one gap ---------------------------------------------------------------
 
-    def plan(self, ctx: MissedApproachContext, gap: Gap) -> Plan | Infeasible:
-        """The cheapest separated reinjection into ``gap``, or why there is none."""
+    def plan(
+        self, ctx: MissedApproachContext, gap: Gap, flow: PredictedFlow | None = None
+    ) -> Plan | Infeasible:
+        """The cheapest separated reinjection into ``gap``, or why there is none (``flow``:
+        the flow's predicted trajectories, if sampled already)."""
         st, approach = self.settings, gap.ghost
         s_near, s_far = self.join_range(ctx, approach)
         if not s_near > s_far:
@@ -166,10 +170,11 @@ class AircraftReinjectionSystem:
                 )  # fmt: skip
             return binding(findings)
         built = sorted(self._build(ctx, gap, timed), key=lambda b: b[1])  # cheapest first
+        flow = flow if flow is not None else PredictedFlow(ctx)
         refused = 0
         for n, (t, fuel, ref) in enumerate(built):
             trail = TrailMetric.of(ref, approach, _remaining(ctx), t.maneuver)
-            sep = predicted_separation(ctx, ref, trail) if st.check_separation else math.nan
+            sep = predicted_separation(ctx, ref, trail, flow) if st.check_separation else math.nan
             if isinstance(sep, Infeasible):
                 refused += 1
                 findings.append(replace(sep, gap_leader=gap.leader, maneuver=t.maneuver.name))

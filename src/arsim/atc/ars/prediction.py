@@ -29,42 +29,79 @@ FUEL_STEP_S = 2.0
 """Sampling step of the predicted fuel, s."""
 
 
+class PredictedFlow:
+    """The ideal trajectories of the flow around one missed approach, sampled at 1 Hz once
+    for all the plans checked against it: everyone but the aborting aircraft, and the
+    aborting aircraft before the missed approach on its old reference, from ``HISTORY_S``
+    before it. Sampled up to the latest end asked for so far; an earlier end takes the
+    samples up to it (each sample is the same whatever the window: a state at a time)."""
+
+    def __init__(self, ctx: MissedApproachContext):
+        self.ctx = ctx
+        self._upto = -math.inf
+        self._rows: list[np.ndarray] = []
+
+    def rows(self, t_end: float) -> list[np.ndarray]:
+        """(t, aircraft, x, y, alt, in trail, distance to threshold, ground speed) of the
+        flow's samples to ``t_end`` (s), aircraft by aircraft, each in time order."""
+        last = math.floor(t_end)
+        if last > self._upto:
+            self._rows, self._upto = self._sample(last), last
+        if last == self._upto:
+            return self._rows
+        keep = self._rows[0] <= last
+        return [col[keep] for col in self._rows]
+
+    def _sample(self, last: float) -> list[np.ndarray]:
+        ctx = self.ctx
+        t = np.arange(math.ceil(ctx.t) - HISTORY_S, last + 1.0)
+        trail_fix = ctx.procedure.in_trail_from.name
+        rows: list[tuple[np.ndarray, ...]] = []
+        for j, traj in enumerate(ctx.flow):
+            if traj is None:
+                continue
+            tt = t[(t >= traj.t0) & (t <= traj.t_end)]
+            if j == ctx.aircraft:
+                tt = tt[tt < ctx.t]
+            if tt.size == 0:
+                continue
+            names = traj.names
+            start = (
+                float(traj.waypoint_distances[names.index(trail_fix)])
+                if trail_fix in names
+                else math.inf
+            )
+            st = traj.state_at(tt)
+            rows.append(
+                (tt, np.full(tt.size, j), st.x, st.y, st.alt, st.distance >= start,
+                 traj.length - st.distance, st.ground_speed)
+            )  # fmt: skip
+        if not rows:
+            return [np.zeros(0), np.zeros(0, dtype=int), *(np.zeros(0) for _ in range(3)),
+                    np.zeros(0, dtype=bool), np.zeros(0), np.zeros(0)]  # fmt: skip
+        return [np.concatenate(c) for c in zip(*rows, strict=True)]
+
+
 def predicted_separation(
-    ctx: MissedApproachContext, ref: ReferenceTrajectory, trail: TrailMetric
+    ctx: MissedApproachContext,
+    ref: ReferenceTrajectory,
+    trail: TrailMetric,
+    flow: PredictedFlow | None = None,
 ) -> float | Infeasible:
     """Closest horizontal approach (NM) of the plan to traffic not in trail, or its conflict.
 
     The ideal trajectories of everyone from ``HISTORY_S`` before the missed approach (so
     the time rule has each leader's history) to the aborting aircraft's landing; the
-    aborting aircraft before the missed approach on its old reference, after it on the plan.
+    aborting aircraft before the missed approach on its old reference, after it on the
+    plan. ``flow``: the flow's samples, shared by the plans of one missed approach.
     """
+    flow = flow if flow is not None and flow.ctx is ctx else PredictedFlow(ctx)
     t = np.arange(math.ceil(ctx.t) - HISTORY_S, math.floor(ref.t_end) + 1.0)
-    trail_fix = ctx.procedure.in_trail_from.name
-    rows: list[tuple[np.ndarray, ...]] = []
-    for j, traj in enumerate(ctx.flow):
-        if traj is None:
-            continue
-        tt = t[(t >= traj.t0) & (t <= traj.t_end)]
-        if j == ctx.aircraft:
-            tt = tt[tt < ctx.t]
-        if tt.size == 0:
-            continue
-        names = traj.names
-        start = (
-            float(traj.waypoint_distances[names.index(trail_fix)])
-            if trail_fix in names
-            else math.inf
-        )
-        st = traj.state_at(tt)
-        rows.append(
-            (tt, np.full(tt.size, j), st.x, st.y, st.alt, st.distance >= start,
-             traj.length - st.distance, st.ground_speed)
-        )  # fmt: skip
     tt = t[t >= ctx.t]
     st = ref.state_at(tt)
     on, dist = trail.along(st.distance, tt)
-    rows.append((tt, np.full(tt.size, ctx.aircraft), st.x, st.y, st.alt, on, dist, st.ground_speed))
-    cols = [np.concatenate(c) for c in zip(*rows, strict=True)]
+    mine = (tt, np.full(tt.size, ctx.aircraft), st.x, st.y, st.alt, on, dist, st.ground_speed)
+    cols = [np.concatenate(c) for c in zip(flow.rows(ref.t_end), mine, strict=True)]
     c = first_conflict(
         cols[0], cols[1], cols[2], cols[3], cols[4],
         on_final=cols[5], dist_to_threshold_m=cols[6], speed_mps=cols[7],

@@ -51,6 +51,12 @@ def _line_figure(n: int) -> Figure:
     return fig
 
 
+def _noise_figure(seed: int) -> Figure:
+    fig = Figure(figsize=(6, 4))
+    fig.add_subplot(1, 1, 1).plot(np.random.default_rng(seed).standard_normal(3000), lw=0.3)
+    return fig
+
+
 def test_figures_saved_in_parallel_are_the_figures_saved_in_turn(tmp_path) -> None:  # type: ignore[no-untyped-def]
     from functools import partial
 
@@ -98,6 +104,25 @@ def test_figures_drawn_while_this_process_works_are_written_only_at_save(tmp_pat
     alone = save_figures(builders, tmp_path / "turn")
     for a, b in zip(alone, paths, strict=True):
         assert a.name == b.name and (a.suffix == ".pdf" or a.read_bytes() == b.read_bytes())
+
+
+def test_figures_drawn_by_copies_and_this_process_together_all_come_back(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    """Two copies and this process share many figures (this one helps while two or more
+    wait): every figure is written once, whoever drew it, and nothing waits forever."""
+    import time
+
+    from arsim.plots.figure import Figures
+
+    for run in range(3):
+        out = tmp_path / str(run)
+        out.mkdir()
+        with Figures(copies=2) as drawing:
+            for n in range(12):  # noisy: each some 100 kB, more than a pipe holds
+                drawing.draw(f"fig{n}", _noise_figure, n)
+            time.sleep(run)  # the copies' results waiting in their pipes, or not
+            paths = drawing.save(out)
+        assert [p.name for p in paths[::2]] == [f"fig{n}.png" for n in range(12)]
+        assert all(p.stat().st_size > 0 for p in paths)
 
 
 def test_figure_copies_end_with_the_block_that_fails(tmp_path) -> None:  # type: ignore[no-untyped-def]

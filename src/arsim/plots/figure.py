@@ -148,21 +148,30 @@ class Figures:
 
     def _collect(self) -> dict[str, tuple[bytes, bytes] | None]:
         """The figures the copies drew (None: failed there), until each has stopped; this
-        process draws too while ``HELP_FROM`` or more wait that no copy has begun."""
+        process draws too while ``HELP_FROM`` or more wait that no copy has begun. It
+        never blocks on the figures queue: it reads what the copies send meanwhile (a
+        copy cannot end until what it sent is read)."""
         got: dict[str, tuple[bytes, bytes] | None] = {}
         if not self._copies:
             return got
         for _ in self._copies:
             self._jobs.put(None)  # after the figures: stop
-        while self._sent - len(self._take(got)) - len(self._copies) >= HELP_FROM:
-            job = self._jobs.get()
-            if job is None:  # none left: the stop was a copy's
+        helping = True
+        while any(copy.is_alive() for copy in self._copies) or not self._results.empty():
+            self._take(got)
+            if not (helping and self._sent - len(got) - len(self._copies) >= HELP_FROM):
+                self._take(got, timeout=0.05)
+                continue
+            try:
+                job = self._jobs.get(timeout=0.05)
+            except queue.Empty:
+                continue
+            if job is None:  # no figure left: that stop is a copy's
                 self._jobs.put(None)
-                break
+                helping = False
+                continue
             name, build, args = pickle.loads(job)
             got[name] = rendered(build(*args))
-        while any(copy.is_alive() for copy in self._copies) or not self._results.empty():
-            self._take(got, timeout=0.05)
         for copy in self._copies:
             copy.join()
         return got

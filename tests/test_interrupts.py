@@ -13,11 +13,12 @@ from arsim.children import process_pool
 from arsim.interrupts import first_call_held, interrupts_held
 
 
-def _held() -> bool:
-    return signal.getsignal(signal.SIGINT) is not signal.default_int_handler
-
-
 def test_a_kernel_s_first_call_holds_ctrl_c_and_the_next_ones_do_not() -> None:
+    before = signal.getsignal(signal.SIGINT)
+
+    def _held() -> bool:
+        return signal.getsignal(signal.SIGINT) is not before
+
     seen = []
     held = first_call_held(lambda x: seen.append(_held()) or 2 * x)
     assert (held(1), held(2)) == (2, 4)

@@ -16,6 +16,7 @@ from __future__ import annotations
 import os
 import signal
 import sys
+import threading
 from typing import Any
 
 os.environ.setdefault("NUMPY_MADVISE_HUGEPAGE", "0")
@@ -66,7 +67,11 @@ def main(argv: list[str] | None = None) -> None:
         if arg == "" or (arg.startswith("--") and arg.endswith("=") and "=" not in arg[:-1]):
             name = arg[:-1] if arg else (args[i - 1] if i and args[i - 1].startswith("-") else "")
             fail(f"{name or 'argument ' + str(i + 1)}: must not be empty")
-    if signal.getsignal(signal.SIGINT) is signal.default_int_handler:
+    ours = (  # a caller's own handler is kept; only the main thread sets one
+        threading.current_thread() is threading.main_thread()
+        and signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    )
+    if ours:
         signal.signal(signal.SIGINT, _interrupt)
     try:
         code = app(args=args, prog_name="arsim", standalone_mode=False)
@@ -86,6 +91,9 @@ def main(argv: list[str] | None = None) -> None:
         ctx = getattr(exc, "ctx", None)
         command = ctx.command_path if ctx is not None else "arsim"
         fail(f"{command}: {exc.format_message()}")
+    finally:
+        if ours:
+            signal.signal(signal.SIGINT, signal.default_int_handler)
     sys.exit(code if isinstance(code, int) else 0)
 
 

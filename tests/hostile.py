@@ -12,7 +12,9 @@ import hashlib
 import io
 import os
 import signal
-from collections.abc import Iterator
+import subprocess
+import time
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -88,3 +90,33 @@ def snapshot(root: Path, *, skip: tuple[Path, ...] = ()) -> dict[str, str]:
         if path.is_file() and not any(path.is_relative_to(s) for s in skip):
             files[str(path.relative_to(root))] = hashlib.sha256(path.read_bytes()).hexdigest()
     return files
+
+
+def interrupt_when(
+    command: list[str], ready: Callable[[int], bool], settle_s: float, cwd: Path | None = None
+) -> tuple[int, str]:
+    """Run ``command`` in its own session, send its process group a terminal's Ctrl-C once
+    ``ready(pid)`` holds (then ``settle_s`` seconds more), and return its exit status and
+    stderr; it is killed if it outlives the test.
+
+    The child gets SIGINT's default action: a shell's background job (``cmd &`` without
+    job control, as a CI script may run the suite) inherits SIGINT ignored, and Python
+    then installs no KeyboardInterrupt handler, so the interrupt would never be seen.
+    """
+    proc = subprocess.Popen(
+        command, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+        start_new_session=True, preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+    )  # fmt: skip
+    try:
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline and proc.poll() is None and not ready(proc.pid):
+            time.sleep(0.05)
+        time.sleep(settle_s)
+        assert proc.poll() is None, proc.communicate()
+        os.killpg(proc.pid, signal.SIGINT)
+        _, err = proc.communicate(timeout=60)
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait()
+    return proc.returncode, err

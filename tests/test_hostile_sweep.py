@@ -10,16 +10,14 @@ import json
 import os
 import shutil
 import signal
-import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pandas as pd
 import pytest
 
 from arsim.sweep.dataset import read_results
-from hostile import Outcome, arsim, snapshot
+from hostile import Outcome, arsim, interrupt_when, snapshot
 
 SPEC = """\
 name: tiny
@@ -273,31 +271,13 @@ def test_ctrl_c_to_the_process_group_prints_one_line_and_keeps_the_chunks(
     out = work / "dask"
     command = [sys.executable, "-m", "arsim", "sweep", "run", str(spec), "--out", str(out),
                "--workers", "2"]  # fmt: skip
-    # The child gets SIGINT's default action: a shell's background job (`cmd &` without job
-    # control, as a CI script may run the suite) inherits SIGINT ignored, and Python then
-    # installs no KeyboardInterrupt handler, so the interrupt would never be seen.
-    proc = subprocess.Popen(
-        command, cwd=work, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-        start_new_session=True, preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
-    )  # fmt: skip
-    try:
-        deadline = time.monotonic() + 60
-        while (
-            time.monotonic() < deadline
-            and proc.poll() is None
-            and not (_workers(proc.pid) >= 2 and not _ignores_sigint(proc.pid))
-        ):  # the cluster is up (SIGINT is ignored while it starts, see runner._sigint_ignored)
-            time.sleep(0.1)
-        time.sleep(1.0)  # its workers are flying chunks
-        assert proc.poll() is None, proc.communicate()
-        os.killpg(proc.pid, signal.SIGINT)
-        _, err = proc.communicate(timeout=60)
-    finally:
-        if proc.poll() is None:
-            os.killpg(proc.pid, signal.SIGKILL)
-            proc.wait()
+    # Once the cluster is up (SIGINT is ignored while it starts, see
+    # runner._sigint_ignored), and a second more: its workers are flying chunks.
+    code, err = interrupt_when(
+        command, lambda pid: _workers(pid) >= 2 and not _ignores_sigint(pid), 1.0, cwd=work
+    )
     lines = [ln for ln in err.splitlines() if ln.strip()]
-    assert proc.returncode == 130, err
+    assert code == 130, err
     assert "Traceback" not in err and lines, err
     assert lines[-1].startswith("interrupted: ") and "of 2000 cases kept in" in lines[-1], err
     assert lines[-1].endswith("; rerun to resume")

@@ -3,8 +3,6 @@
 import math
 import os
 import shutil
-import signal
-import subprocess
 import sys
 import time
 from pathlib import Path
@@ -16,6 +14,7 @@ from arsim.cli import main
 from arsim.experiments.paper import PaperStudy, run_study
 from arsim.performance import Bada3Options
 from arsim.sim import Simulation, summarize
+from hostile import interrupt_when
 
 
 @pytest.fixture(scope="module")
@@ -239,28 +238,19 @@ def test_ctrl_c_to_the_process_group_stops_paper_in_one_line(tmp_path: Path) -> 
     """A terminal's Ctrl-C reaches the command, its figure copy and its workers at once:
     the command says so in one line, exits 130 and leaves no process and no output."""
     out = tmp_path / "out"
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "arsim", "paper", "--out", str(out), "--jobs", "2"],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True,
-        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),  # see test_hostile_sweep
-    )  # fmt: skip
-    try:
-        deadline = time.monotonic() + 60
-        while time.monotonic() < deadline and proc.poll() is None and len(_session(proc.pid)) < 2:
-            time.sleep(0.05)  # the figure copy and the study's worker are up
-        time.sleep(0.3)
-        assert proc.poll() is None, proc.communicate()
-        os.killpg(proc.pid, signal.SIGINT)
-        _, err = proc.communicate(timeout=30)
-    finally:
-        if proc.poll() is None:
-            os.killpg(proc.pid, signal.SIGKILL)
-            proc.wait()
-    assert proc.returncode == 130, err
+    command = [sys.executable, "-m", "arsim", "paper", "--out", str(out), "--jobs", "2"]
+    leader: list[int] = []
+
+    def up(pid: int) -> bool:  # the figure copy and the study's worker
+        leader[:] = [pid]
+        return len(_session(pid)) >= 2
+
+    code, err = interrupt_when(command, up, 0.3)
+    assert code == 130, err
     lines = [ln for ln in err.splitlines() if ln.strip() and not ln.startswith("arsim paper (")]
     assert lines == ["arsim paper: interrupted; nothing written"], err
     assert not out.exists()
     deadline = time.monotonic() + 10
-    while _session(proc.pid) and time.monotonic() < deadline:
+    while _session(leader[0]) and time.monotonic() < deadline:
         time.sleep(0.05)
-    assert not _session(proc.pid)
+    assert not _session(leader[0])

@@ -1,6 +1,6 @@
 """``python -m arsim``: the arsim command."""
 
-from arsim.cli import main
+from arsim.cli import run
 
 if __name__ == "__main__":
-    main()
+    run()

@@ -13,6 +13,8 @@ array then faults in zeroed 2 MiB pages, a fifth of a sweep's CPU time.
 
 from __future__ import annotations
 
+import atexit
+import contextlib
 import os
 import signal
 import sys
@@ -60,8 +62,29 @@ def _root(
     """Missed approaches in fast time: the charted procedure against aircraft reinjection (ARS)."""
 
 
+def run() -> None:
+    """The console script: :func:`main`, then the process ends without taking the
+    interpreter apart (freeing the modules of pandas, numba, matplotlib and the rest
+    costs some 0.4 s on every command, for memory the system takes back at once). The
+    exit handlers run and the standard streams are flushed first, as at a normal exit;
+    the normal exit is kept while another non-daemon thread is alive, and for a
+    traceback."""
+    try:
+        main()
+    except SystemExit as exc:
+        others = [t for t in threading.enumerate()
+                  if t is not threading.main_thread() and not t.daemon]  # fmt: skip
+        if others or not (exc.code is None or isinstance(exc.code, int)):
+            raise
+        atexit._run_exitfuncs()
+        for stream in (sys.stdout, sys.stderr):
+            with contextlib.suppress(OSError, ValueError):  # a closed pipe or stream
+                stream.flush()
+        os._exit(exc.code or 0)
+
+
 def main(argv: list[str] | None = None) -> None:
-    """Entry point of the console script; ``argv`` defaults to ``sys.argv[1:]``."""
+    """The arsim command (exits with its status); ``argv`` defaults to ``sys.argv[1:]``."""
     args = sys.argv[1:] if argv is None else list(argv)
     for i, arg in enumerate(args):  # typer turns '' into Path('.'): the current directory
         if arg == "" or (arg.startswith("--") and arg.endswith("=") and "=" not in arg[:-1]):

@@ -125,6 +125,23 @@ def test_figures_drawn_by_copies_and_this_process_together_all_come_back(tmp_pat
         assert all(p.stat().st_size > 0 for p in paths)
 
 
+def _failing_figure(n: int) -> Figure:
+    raise ValueError(f"no data to draw figure {n}")
+
+
+def test_a_figure_a_copy_cannot_draw_is_drawn_here_and_its_error_raised(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    import pytest
+
+    from arsim.plots.figure import Figures
+
+    with Figures(copies=1) as drawing:
+        drawing.draw("fine", _line_figure, 3)
+        drawing.draw("broken", _failing_figure, 7)  # pickles: the copy tries it first
+        with pytest.raises(ValueError, match="no data to draw figure 7"):
+            drawing.save(tmp_path)
+    assert not (tmp_path / "broken.png").exists()
+
+
 def test_figure_copies_end_with_the_block_that_fails(tmp_path) -> None:  # type: ignore[no-untyped-def]
     import multiprocessing
 

@@ -18,6 +18,7 @@ import pandas as pd
 
 from arsim.airspace import load_procedure
 from arsim.children import process_pool
+from arsim.experiments.outcomes import mapt_to_mapt
 from arsim.experiments.study import Study
 from arsim.sim import Batch, Scenario, Simulation, SimulationResult
 from arsim.sim.summary import reinjection
@@ -72,11 +73,11 @@ def outcome(result: SimulationResult) -> dict[str, Any]:
     holding circuits of its clearance, the delay (s) and extra fuel (kg) it cost the
     others, and ARS's reinjection (None: not reinjected), as :func:`~arsim.sim.summarize`
     gives them."""
-    back, missed, c = result.back_at, result.missed_at, result.clearance
-    flown = back is not None and missed is not None
+    time_s, fuel_kg = mapt_to_mapt(result)
+    c = result.clearance
     return {
-        "mapt_to_mapt_s": back[0] - missed[0] if flown else None,  # type: ignore[index]
-        "mapt_to_mapt_fuel_kg": back[1] - missed[1] if flown else None,  # type: ignore[index]
+        "mapt_to_mapt_s": time_s,
+        "mapt_to_mapt_fuel_kg": fuel_kg,
         "extra_holding_circuits": None if c is None else c.details.get("extra_holding_circuits"),
         "delay_to_others_s": float(sum(result.delays.values())),
         "extra_fuel_others_kg": float(result.delay_fuel_kg),

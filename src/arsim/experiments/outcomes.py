@@ -57,8 +57,8 @@ def ars_outcome(result: SimulationResult, *, any_gap: bool = False) -> dict[str,
     return {
         "feasible": feasible,
         "aircraft_between": between,
-        "time_s": _mapt_to_mapt(result)[0] if feasible else math.nan,
-        "fuel_kg": _mapt_to_mapt(result)[1] if feasible else math.nan,
+        "time_s": mapt_to_mapt(result)[0] if feasible else math.nan,
+        "fuel_kg": mapt_to_mapt(result)[1] if feasible else math.nan,
         "join_nm": rein["reinjection_point"]["distance_to_threshold_m"] / NM
         if rein is not None and feasible
         else math.nan,
@@ -70,7 +70,7 @@ def ars_outcome(result: SimulationResult, *, any_gap: bool = False) -> dict[str,
     }
 
 
-def _mapt_to_mapt(result: SimulationResult) -> tuple[float | None, float | None]:
+def mapt_to_mapt(result: SimulationResult) -> tuple[float | None, float | None]:
     """MAPt to MAPt (time s, fuel kg) as the run's summary gives it (None: not flown)."""
     if result.missed_at is None or result.back_at is None:
         return None, None
